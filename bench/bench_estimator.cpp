@@ -117,11 +117,11 @@ void BM_EstimateRunDirectory(benchmark::State& state) {
   for (auto _ : state) {
     auto pipeline = make_pipeline("paper", vessel);
     RunLog log(dir, vessel);
-    CsvWriter writer(dir / "estimate.csv", estimate_columns(pipeline->estimated_dofs()));
+    const EstimateLayout layout{pipeline->estimated_dofs(), pipeline->reports_uncertainty()};
+    CsvWriter writer(dir / "estimate.csv", estimate_columns(layout));
     std::vector<double> row;
-    const auto dofs = pipeline->estimated_dofs();
     log.play(*pipeline, [&](const Estimate& e) {
-      estimate_row(e, dofs, row);
+      estimate_row(e, layout, row);
       writer.row(row);
     });
     writer.commit();

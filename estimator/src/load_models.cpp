@@ -99,4 +99,26 @@ double palmer_croasdale_load(const ManagedIceParams& ice, double beam, double le
          2.0 * length * h * (ice.friction * ice.ambient_pressure + ice.cohesion);
 }
 
+RigidBodyModel rigid_body_model(const VesselParams& vessel) {
+  const ShipParticulars& s = vessel.ship;
+  RigidBodyModel m;
+  m.mass = s.mass;
+  m.inertia = Vec3(0.0, 0.0, s.yaw_inertia_rigid());
+  m.added_mass = Vec3(s.added_mass_surge * s.mass, s.added_mass_sway * s.mass, 0.0);
+  m.added_inertia = Vec3(0.0, 0.0, s.added_inertia_yaw * s.yaw_inertia_rigid());
+  return m;
+}
+
+Vec6 newton_inertia_load(const RigidBodyModel& m, const Vec3& a_b, const Vec3& alpha_b,
+                         const Vec3& v_b, const Vec3& omega_b) {
+  const Vec3 Av = m.added_mass.cwiseProduct(v_b);
+  const Vec3 I_total = m.inertia + m.added_inertia;
+  const Vec3 nu_dot = a_b - omega_b.cross(v_b);
+  Vec6 tau;
+  tau.head<3>() = m.mass * a_b + m.added_mass.cwiseProduct(nu_dot) + omega_b.cross(Av);
+  tau.tail<3>() =
+      I_total.cwiseProduct(alpha_b) + omega_b.cross(I_total.cwiseProduct(omega_b)) + v_b.cross(Av);
+  return tau;
+}
+
 }  // namespace iceload

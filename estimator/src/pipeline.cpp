@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "iceload/estimator/aided_pipeline.hpp"
 #include "iceload/estimator/error.hpp"
 #include "iceload/estimator/paper_pipeline.hpp"
 #include "iceload/estimator/toml_reader.hpp"
@@ -9,12 +10,13 @@
 namespace iceload {
 
 std::vector<std::string> pipeline_names() {
-  return {"paper"};
+  return {"paper", "aided"};
 }
 
 std::unique_ptr<Pipeline> make_pipeline(std::string_view name, const VesselParams& vessel,
                                         const PipelineOptions& options) {
   if (name == "paper") return std::make_unique<PaperPipeline>(vessel, options);
+  if (name == "aided") return std::make_unique<AidedPipeline>(vessel, options);
   throw InputError(
       fmt::format("unknown pipeline '{}' (known: {})", name, fmt::join(pipeline_names(), ", ")));
 }
@@ -58,6 +60,27 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   TomlTable layout = root.table("layout");
   layout.read("max_condition", o.max_condition, 1.0, 1e12);
   layout.finish();
+  TomlTable aid = root.table("aided");
+  AidedOptions& g = o.aided;
+  aid.read("sigma_accel", g.sigma_accel, 1e-9, kBig);
+  aid.read("imu_sigma_accel", g.imu_sigma_accel, 1e-9, kBig);
+  aid.read("load_bandwidth_hz", g.load_bandwidth, 1e-3, 50.0);
+  aid.read("alpha_bias_time", g.alpha_bias_time, 1.0, 1e6);
+  aid.read("imu_return_time", g.imu_return_time, 0.0, 1e6);
+  aid.read("nis_window", g.nis_window, 1.0, 1e6);
+  AidedInsOptions& n = g.ins;
+  aid.read("accel_noise", n.accel_noise, 1e-9, kBig);
+  aid.read("gyro_noise", n.gyro_noise, 1e-12, kBig);
+  aid.read("accel_bias_walk", n.accel_bias_walk, 0.0, kBig);
+  aid.read("gyro_bias_walk", n.gyro_bias_walk, 0.0, kBig);
+  aid.read("sigma_gnss_horizontal", n.sigma_gnss_horizontal, 1e-6, kBig);
+  aid.read("sigma_gnss_vertical", n.sigma_gnss_vertical, 1e-6, kBig);
+  deg = n.sigma_heading * kRadToDeg;
+  aid.read("sigma_heading_deg", deg, 1e-6, 90.0);
+  n.sigma_heading = deg * kDegToRad;
+  aid.read("covariance_interval", n.covariance_interval, 1e-4, 10.0);
+  aid.read("earth_rotation", n.earth_rotation);
+  aid.finish();
 }
 
 }  // namespace iceload

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "iceload/estimator/error.hpp"
+#include "iceload/estimator/load_filter.hpp"
 
 namespace iceload {
 
@@ -29,10 +30,11 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
                RunLogOptions options)
     : options_(options) {
   const auto sensors = run_dir / "sensors";
-  auto open = [&](const std::filesystem::path& p, const std::vector<std::string>& cols) {
+  auto open = [&](const std::filesystem::path& p, const std::vector<std::string>& cols,
+                  CsvOptions csv = {}) {
     if (!std::filesystem::exists(p))
       throw InputError(fmt::format("{}: file not found", p.string()));
-    return CsvReader(p, cols);
+    return CsvReader(p, cols, csv);
   };
   s_ = std::unique_ptr<Streams>(new Streams{
       {},
@@ -42,7 +44,9 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
       open(sensors / "propulsion.csv", kPropColumns),
   });
   for (const ImuMount& m : vessel.imus) {
-    s_->imu.push_back(open(run_dir / m.file, kImuColumns));
+    CsvOptions csv;
+    csv.allow_nan = options_.imu_faults;  // the time column must be finite all the same
+    s_->imu.push_back(open(run_dir / m.file, kImuColumns, csv));
   }
   s_->imu_bytes =
       std::max<std::uintmax_t>(1, std::filesystem::file_size(run_dir / vessel.imus[0].file));
@@ -62,22 +66,38 @@ RunLogStats RunLog::play(Pipeline& pipeline,
   Estimate estimate;
   double next_report = 0.0;
   long rows = 0;
+  // Whether each IMU reader holds a row not yet used.
+  std::vector<char> pending(s.imu.size(), 0);
+  for (size_t k = 0; k < s.imu.size(); ++k)
+    pending[k] = s.imu[k].next() ? 1 : 0;
   while (true) {
-    // One epoch: the next row of every IMU file, at one time.
+    // One epoch: the next row of every IMU file, at one time (with faults allowed: the rows
+    // within the tolerance of the earliest pending one; the other IMUs have no sample).
+    double t = std::numeric_limits<double>::infinity();
+    size_t first = 0;
     bool any_end = false;
-    for (CsvReader& r : s.imu)
-      any_end |= !r.next();
-    if (any_end) break;
-    const double t = s.imu[0].time();
+    for (size_t k = 0; k < s.imu.size(); ++k) {
+      if (!pending[k]) {
+        any_end = true;
+        continue;
+      }
+      if (s.imu[k].time() < t) t = s.imu[k].time(), first = k;
+    }
+    if (!options_.imu_faults && any_end) break;
+    if (!std::isfinite(t)) break;
     for (size_t k = 0; k < s.imu.size(); ++k) {
       const CsvReader& r = s.imu[k];
-      if (std::abs(r.time() - t) > options_.imu_sync_tolerance) {
+      const bool in_epoch = pending[k] && std::abs(r.time() - t) <= options_.imu_sync_tolerance;
+      if (!in_epoch && !options_.imu_faults) {
+        const CsvReader& ref = s.imu[k == 0 ? first : 0];
         throw InputError(fmt::format(
             "{}:{}: t = {} but {} has t = {} in the same row; IMU logs must share a clock "
             "(tolerance {} s)",
-            r.path().string(), r.line(), r.time(), s.imu[0].path().string(), t,
+            r.path().string(), r.line(), r.time(), ref.path().string(), ref.time(),
             options_.imu_sync_tolerance));
       }
+      epoch.valid[k] = in_epoch;
+      if (!in_epoch) continue;
       const auto v = r.values();
       epoch.imu[k].f_s = Vec3(v[1], v[2], v[3]);
       epoch.imu[k].omega_s = Vec3(v[4], v[5], v[6]);
@@ -124,6 +144,9 @@ RunLogStats RunLog::play(Pipeline& pipeline,
       ++stats.estimates;
       on_estimate(estimate);
     }
+    for (size_t k = 0; k < s.imu.size(); ++k) {
+      if (epoch.valid[k]) pending[k] = s.imu[k].next() ? 1 : 0;
+    }
     if (on_progress && (++rows & 1023) == 0) {
       const double fraction = s.imu[0].bytes_read() / static_cast<double>(s.imu_bytes);
       if (fraction >= next_report) {
@@ -141,26 +164,52 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
                                        const PipelineOptions& options,
                                        const std::filesystem::path& out,
                                        const std::function<void(double)>& on_progress) {
+  EstimateRequest request;
+  request.pipeline = std::string(pipeline_name);
+  request.options = options;
+  request.on_progress = on_progress;
+  return estimate_run_directory(run_dir, vessel, request, out);
+}
+
+EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
+                                       const VesselParams& vessel, const EstimateRequest& request,
+                                       const std::filesystem::path& out) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::unique_ptr<Pipeline> pipeline = make_pipeline(pipeline_name, vessel, options);
-  RunLog log(run_dir, vessel);
+  std::unique_ptr<Pipeline> pipeline = make_pipeline(request.pipeline, vessel, request.options);
+  LoadFilter* smoother = request.smooth ? pipeline->load_filter() : nullptr;
+  if (request.smooth && !smoother) {
+    throw InputError(fmt::format(
+        "pipeline '{}' has no load filter to smooth (use --pipeline aided)", pipeline->name()));
+  }
+  if (smoother) smoother->keep_history(true);
+  if (request.on_event) pipeline->set_event_sink(request.on_event);
+  RunLogOptions log_options;
+  log_options.imu_faults = pipeline->tolerates_imu_faults();
+  RunLog log(run_dir, vessel, log_options);
   EstimateSummary summary;
   summary.pipeline = std::string(pipeline->name());
   summary.dofs = pipeline->estimated_dofs();
-  CsvWriter writer(out, estimate_columns(summary.dofs),
-                   fmt::format("iceload estimate --pipeline {}", pipeline->name()));
+  summary.smoothed = request.smooth;
+  const EstimateLayout layout{summary.dofs, pipeline->reports_uncertainty()};
+  const std::vector<std::string> columns = estimate_columns(layout);
+  const std::string comment = fmt::format("iceload estimate --pipeline {}{}", pipeline->name(),
+                                          request.smooth ? " --smooth" : "");
+  // The causal pass writes the output, or (smoothing) a temporary that the RTS pass rewrites.
+  const std::filesystem::path causal_path =
+      request.smooth ? std::filesystem::path(out.string() + ".causal") : out;
+  CsvWriter writer(causal_path, columns, comment);
   std::vector<double> row;
   Vec6 ice_sum = Vec6::Zero();
   summary.stats = log.play(
       *pipeline,
       [&](const Estimate& e) {
-        estimate_row(e, summary.dofs, row);
+        estimate_row(e, layout, row);
         writer.row(row);
         for (int i = 0; i < 6; ++i) {
           if (summary.dofs[i]) ice_sum(i) += e.ice(i);
         }
       },
-      on_progress);
+      request.on_progress);
   const RunLogStats& st = summary.stats;
   if (st.estimates == 0) {
     throw InputError(fmt::format(
@@ -169,6 +218,47 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
         run_dir.string(), st.imu_epochs, st.gnss_fixes, st.headings, st.winds, st.propulsions));
   }
   writer.commit();
+  if (smoother) {
+    // RTS pass; the load filter's epochs are the estimates' rows, in order.
+    struct RemoveOnExit {
+      std::filesystem::path p;
+      ~RemoveOnExit() { std::filesystem::remove(p); }
+    } remove_causal{causal_path};
+    const std::vector<LoadFilter::Smoothed> smoothed = smoother->smooth();
+    const long offset = static_cast<long>(smoothed.size()) - st.estimates;
+    if (offset < 0) throw std::logic_error("load filter history shorter than the estimates");
+    CsvOptions csv;
+    csv.allow_nan = true;  // NIS columns are NaN before the first update
+    CsvReader causal(causal_path, columns, csv);
+    CsvWriter final_writer(out, columns, comment);
+    std::vector<int> ice_col(6, -1), sigma_col(6, -1);
+    for (int i = 0; i < 6; ++i) {
+      if (!summary.dofs[i]) continue;
+      for (size_t c = 0; c < columns.size(); ++c) {
+        if (columns[c] == fmt::format("ice_{}", kDofNames[i])) ice_col[i] = static_cast<int>(c);
+        if (columns[c] == fmt::format("ice_sigma_{}", kDofNames[i]))
+          sigma_col[i] = static_cast<int>(c);
+      }
+    }
+    ice_sum.setZero();
+    for (long k = 0; causal.next(); ++k) {
+      row.assign(causal.values().begin(), causal.values().end());
+      const LoadFilter::Smoothed& sm = smoothed[static_cast<size_t>(k + offset)];
+      for (int i = 0; i < 6; ++i) {
+        if (ice_col[i] < 0) continue;
+        row[ice_col[i]] = sm.load(i);
+        ice_sum(i) += sm.load(i);
+        // The causal row's slow (INS) part stays; the white part becomes the smoother's.
+        if (sigma_col[i] >= 0) {
+          const double total = row[sigma_col[i]], white = sm.causal_sigma(i);
+          row[sigma_col[i]] =
+              std::sqrt(std::max(0.0, total * total - white * white) + sm.sigma(i) * sm.sigma(i));
+        }
+      }
+      final_writer.row(row);
+    }
+    final_writer.commit();
+  }
   for (int i = 0; i < 6; ++i) {
     summary.mean_ice(i) = summary.dofs[i] ? ice_sum(i) / static_cast<double>(st.estimates)
                                           : std::numeric_limits<double>::quiet_NaN();
@@ -177,7 +267,7 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   return summary;
 }
 
-std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs) {
+std::vector<std::string> estimate_columns(const EstimateLayout& layout) {
   std::vector<std::string> c = {
       "t",         "n",         "e",         "d",       "roll",    "pitch",     "yaw",
       "u",         "v",         "w",         "p",       "q",       "r",         "ax",
@@ -185,13 +275,20 @@ std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs) {
       "ax_uncomp", "ay_uncomp", "az_uncomp", "ax_meas", "ay_meas", "az_meas"};
   for (const char* component : {"inertia", "prop", "hydro", "wind", "ice"}) {
     for (int i = 0; i < 6; ++i) {
-      if (dofs[i]) c.push_back(fmt::format("{}_{}", component, kDofNames[i]));
+      if (layout.dofs[i]) c.push_back(fmt::format("{}_{}", component, kDofNames[i]));
     }
+  }
+  if (layout.uncertainty) {
+    for (int i = 0; i < 6; ++i) {
+      if (layout.dofs[i]) c.push_back(fmt::format("ice_sigma_{}", kDofNames[i]));
+    }
+    for (const char* name : {"nis_gnss", "nis_heading", "nis_load", "imus"})
+      c.push_back(name);
   }
   return c;
 }
 
-void estimate_row(const Estimate& e, const std::array<bool, 6>& dofs, std::vector<double>& row) {
+void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<double>& row) {
   row.clear();
   row.push_back(e.t);
   for (const Vec3* v : {&e.p_n, &e.euler, &e.v_b, &e.omega_b, &e.a_b, &e.alpha_b}) {
@@ -203,8 +300,17 @@ void estimate_row(const Estimate& e, const std::array<bool, 6>& dofs, std::vecto
   row.insert(row.end(), e.a_meas.data(), e.a_meas.data() + 3);
   for (const Vec6* load : {&e.inertia, &e.prop, &e.hydro, &e.wind, &e.ice}) {
     for (int i = 0; i < 6; ++i) {
-      if (dofs[i]) row.push_back((*load)(i));
+      if (layout.dofs[i]) row.push_back((*load)(i));
     }
+  }
+  if (layout.uncertainty) {
+    for (int i = 0; i < 6; ++i) {
+      if (layout.dofs[i]) row.push_back(e.ice_sigma(i));
+    }
+    row.push_back(e.nis_gnss);
+    row.push_back(e.nis_heading);
+    row.push_back(e.nis_load);
+    row.push_back(static_cast<double>(e.imus_used));
   }
 }
 

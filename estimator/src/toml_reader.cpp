@@ -75,6 +75,22 @@ void TomlTable::read_vec3(std::string_view key, Vec3& value) {
   }
 }
 
+void TomlTable::read(std::string_view key, std::vector<double>& value, double min, double max) {
+  const toml::node* node = find(key);
+  if (!node) return;
+  const toml::array* arr = node->as_array();
+  if (!arr) fail(key, "expected an array of numbers");
+  std::vector<double> out;
+  for (const toml::node& e : *arr) {
+    if (!e.is_number()) fail(key, "expected an array of numbers");
+    const double v = *e.value<double>();
+    if (!std::isfinite(v) || v < min || v > max)
+      fail(key, fmt::format("every value must be within [{}, {}]", min, max));
+    out.push_back(v);
+  }
+  value = std::move(out);
+}
+
 void TomlTable::require(std::string_view key) const {
   if (!table_.contains(key)) {
     throw InputError(

@@ -22,6 +22,7 @@ struct EstimateArgs {
   std::string output;
   bool quiet = false;
   bool progress = false;
+  bool smooth = false;
 };
 
 void run_estimate(const EstimateArgs& args) {
@@ -40,8 +41,22 @@ void run_estimate(const EstimateArgs& args) {
   const std::filesystem::path out_path =
       args.output.empty() ? run_dir / "estimate.csv" : std::filesystem::path(args.output);
   ProgressBar bar("estimate", args.progress || (!args.quiet && isatty(fileno(stderr))));
-  const EstimateSummary summary = estimate_run_directory(
-      run_dir, vessel, args.pipeline, options, out_path, [&](double f) { bar.update(f); });
+  EstimateRequest request;
+  request.pipeline = args.pipeline;
+  request.options = options;
+  request.smooth = args.smooth;
+  request.on_progress = [&](double f) { bar.update(f); };
+  long events = 0;
+  request.on_event = [&](double t, const std::string& message) {
+    ++events;
+    if (events <= 100) {
+      bar.clear();
+      fmt::print(stderr, "t = {:.2f} s: {}\n", t, message);
+    } else if (events == 101) {
+      fmt::print(stderr, "(further events not shown)\n");
+    }
+  };
+  const EstimateSummary summary = estimate_run_directory(run_dir, vessel, request, out_path);
   bar.finish();
   const RunLogStats& stats = summary.stats;
   const std::array<bool, 6>& dofs = summary.dofs;
@@ -49,7 +64,7 @@ void run_estimate(const EstimateArgs& args) {
   if (args.quiet) return;
   const double duration = stats.t_last - stats.t_first;
   const double wall = summary.wall;
-  fmt::print("pipeline      {}\n", summary.pipeline);
+  fmt::print("pipeline      {}{}\n", summary.pipeline, summary.smoothed ? " (smoothed)" : "");
   fmt::print(
       "log           {:.1f} s, {} IMU epochs x {} IMUs, {} GNSS, {} heading, {} wind, {} "
       "propulsion\n",
@@ -84,6 +99,9 @@ void add_estimate_command(CLI::App& app) {
   cmd->add_option("--vessel", args->vessel_file,
                   "Vessel description (default RUN_DIR/vessel.toml)");
   cmd->add_option("-o,--output", args->output, "Output CSV (default RUN_DIR/estimate.csv)");
+  cmd->add_flag("--smooth", args->smooth,
+                "Rauch-Tung-Striebel pass over the whole log: the smoothed ice load and its "
+                "standard deviation (pipelines with a load filter: aided)");
   cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress bar");
   cmd->add_flag("--progress", args->progress, "Show the progress bar even when not on a terminal");
   cmd->callback([args] { run_estimate(*args); });

@@ -26,6 +26,8 @@ class ProgressBar {
     std::fflush(stderr);
     drawn_ = true;
   }
+  // Ends the drawn line so that a message can be printed; the next update redraws.
+  void clear() { finish(); }
   void finish() {
     if (drawn_) std::fputc('\n', stderr);
     drawn_ = false;

@@ -55,6 +55,26 @@ Vec3 wind_load(const VesselParams& vessel, double speed, double angle);
 // The inertia term M V̇ of eq. (1) in surge, sway and yaw: (1.1 m a_x, 2.0 m a_y, I_zz α_z).
 Vec3 inertia_load(const VesselParams& vessel, double a_x, double a_y, double alpha_z);
 
+// The left-hand side of Newton's law for the hull with diagonal added mass at CO = CG, Fossen
+// (6.1): M_RB ν̇ + C_RB(ν) ν + M_A ν̇ + C_A(ν) ν, written with the inertial acceleration of CO
+// a_b = v̇ + ω × v (what an accelerometer senses once gravity is removed):
+//   force  = m a_b + A_t (a_b − ω × v) + ω × (A_t v)
+//   moment = (I + A_r) α + ω × ((I + A_r) ω) + v × (A_t v)
+// (A_t = diag(A11, A22, A33), A_r = diag(A44, A55, A66)). The paper's eq. (1) keeps only
+// (1.1 m a_x, 2.0 m a_y, I_zz α_z); the others are the Coriolis–centripetal and Munk terms.
+struct RigidBodyModel {
+  double mass = 0.0;
+  Vec3 inertia = Vec3::Zero();        // I_xx, I_yy, I_zz about CO
+  Vec3 added_mass = Vec3::Zero();     // A11, A22, A33
+  Vec3 added_inertia = Vec3::Zero();  // A44, A55, A66
+};
+// From the ship's particulars: surge/sway added mass, yaw inertia and added inertia. Roll and
+// pitch inertia and heave/roll/pitch added mass are not in vessel.toml and are zero, which leaves
+// X, Y and N exact up to the (I_yy − I_xx) p q and (A55 − A44) p q terms of N.
+RigidBodyModel rigid_body_model(const VesselParams& vessel);
+Vec6 newton_inertia_load(const RigidBodyModel& model, const Vec3& a_b, const Vec3& alpha_b,
+                         const Vec3& v_b, const Vec3& omega_b);
+
 // Eq. (46), Palmer & Croasdale managed-ice surge load (N).
 struct ManagedIceParams {
   double ambient_pressure = 4.0e3;      // σ, Pa

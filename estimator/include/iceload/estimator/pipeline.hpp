@@ -5,17 +5,21 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "iceload/estimator/aided_ins.hpp"
 #include "iceload/estimator/attitude_filter.hpp"
 #include "iceload/estimator/linear_motion_filter.hpp"
 #include "iceload/estimator/samples.hpp"
 #include "iceload/estimator/vessel.hpp"
 
 namespace iceload {
+
+class LoadFilter;
 
 class Pipeline {
  public:
@@ -31,12 +35,45 @@ class Pipeline {
   // Processes one IMU epoch; returns true and fills `out` once the filters are initialised and
   // every load input has arrived.
   virtual bool on_imu(const ImuEpoch& epoch, Estimate& out) = 0;
+
+  // Whether epochs with IMUs marked not valid may be given (else the log must be complete).
+  virtual bool tolerates_imu_faults() const { return false; }
+  // Whether estimates carry ice_sigma and the NIS columns.
+  virtual bool reports_uncertainty() const { return false; }
+  // The load filter whose history an RTS pass smooths, or null if the pipeline cannot smooth.
+  virtual LoadFilter* load_filter() { return nullptr; }
+
+  // Events worth telling the user (an IMU dropped or taken back, an inconsistent filter).
+  using EventSink = std::function<void(double t, const std::string& message)>;
+  void set_event_sink(EventSink sink) { sink_ = std::move(sink); }
+
+ protected:
+  void report(double t, const std::string& message) const {
+    if (sink_) sink_(t, message);
+  }
+
+ private:
+  EventSink sink_;
+};
+
+// The aided pipeline's own tuning (README, "Estimator options", [aided]).
+struct AidedOptions {
+  AidedInsOptions ins;
+  double sigma_accel = 6.0e-3;  // m/s² per sample, one IMU's accelerometer (WLS weights and
+                                // the load residual's noise)
+  std::vector<double> imu_sigma_accel;  // per IMU, overrides sigma_accel (empty: all equal)
+  double sigma_gyro = 1.2e-3;           // rad/s per sample, one IMU's gyro
+  double load_bandwidth = 2.0;          // Hz, cut-off of the causal ice-load filter
+  double alpha_bias_time = 300.0;       // s, averaging time of the angular-acceleration bias
+  double imu_return_time = 1.0;         // s of valid data before a dropped IMU is taken back
+  double nis_window = 60.0;             // s, averaging window of the NIS monitor
 };
 
 // Tuning of every pipeline, with documented defaults (README, "Estimator options").
 struct PipelineOptions {
   AttitudeFilterOptions attitude;
   LinearMotionFilterOptions linear;
+  AidedOptions aided;
   double max_condition = 1.0e3;  // refuse IMU layouts whose G(l_c) is worse conditioned
 };
 

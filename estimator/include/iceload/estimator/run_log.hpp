@@ -16,6 +16,10 @@ namespace iceload {
 
 struct RunLogOptions {
   double imu_sync_tolerance = 1.0e-3;  // s: the k-th rows of all IMU files must agree this well
+  // Let IMU streams have gaps, end early or read NaN (for pipelines that drop failed IMUs): an
+  // epoch is then every IMU row within the tolerance of the earliest pending one, the others
+  // marked not valid. Otherwise any of these is an InputError naming file and line.
+  bool imu_faults = false;
 };
 
 struct RunLogStats {
@@ -49,17 +53,38 @@ struct EstimateSummary {
   RunLogStats stats;
   std::string pipeline;
   std::array<bool, 6> dofs{};
+  bool smoothed = false;
   Vec6 mean_ice = Vec6::Zero();  // over the estimates, per DoF (NaN where not estimated)
   double wall = 0.0;             // s
 };
+//
+// With `smooth` (pipelines with a load filter only), the causal pass keeps the load filter's
+// history and an RTS pass replaces the ice load and its standard deviation in every row: the
+// causal rows go to a temporary file first, so memory holds only the filter's history.
+struct EstimateRequest {
+  std::string pipeline = "paper";
+  PipelineOptions options;
+  bool smooth = false;
+  std::function<void(double)> on_progress;                     // fraction of the log
+  std::function<void(double t, const std::string&)> on_event;  // pipeline events
+};
+EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
+                                       const VesselParams& vessel, const EstimateRequest& request,
+                                       const std::filesystem::path& out);
+// The causal estimate with the default request but for pipeline, options and progress.
 EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
                                        const VesselParams& vessel, std::string_view pipeline,
                                        const PipelineOptions& options,
                                        const std::filesystem::path& out,
                                        const std::function<void(double)>& on_progress = {});
 
-// The columns of estimate.csv for a pipeline's DoFs, and one row of it.
-std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs);
-void estimate_row(const Estimate& e, const std::array<bool, 6>& dofs, std::vector<double>& row);
+// The columns of estimate.csv for a pipeline's DoFs (with the uncertainty columns ice_sigma_*,
+// nis_* and imus for pipelines that report them), and one row of it.
+struct EstimateLayout {
+  std::array<bool, 6> dofs{};
+  bool uncertainty = false;
+};
+std::vector<std::string> estimate_columns(const EstimateLayout& layout);
+void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<double>& row);
 
 }  // namespace iceload

@@ -18,10 +18,20 @@ struct ImuSample {
 };
 
 // One reading of every IMU at the same time (the IMUs share a clock).
+// An IMU whose stream has a gap at t, or reads NaN, is marked not valid (pipelines that tolerate
+// faults drop it; the others never receive such an epoch).
 struct ImuEpoch {
   double t = 0.0;
   int count = 0;
   std::array<ImuSample, kMaxImus> imu;
+  std::array<bool, kMaxImus> valid = filled_true();
+
+ private:
+  static constexpr std::array<bool, kMaxImus> filled_true() {
+    std::array<bool, kMaxImus> a{};
+    a.fill(true);
+    return a;
+  }
 };
 
 struct GnssFix {
@@ -69,6 +79,12 @@ struct Estimate {
   Vec6 hydro = unestimated_load();
   Vec6 wind = unestimated_load();
   Vec6 ice = unestimated_load();
+  // Uncertainty and consistency (pipelines that report them; NaN otherwise).
+  Vec6 ice_sigma = unestimated_load();                            // standard deviation of `ice`
+  double nis_gnss = std::numeric_limits<double>::quiet_NaN();     // last GNSS update (3 dof)
+  double nis_heading = std::numeric_limits<double>::quiet_NaN();  // last heading update (1 dof)
+  double nis_load = std::numeric_limits<double>::quiet_NaN();     // load residual (1 dof per DoF)
+  int imus_used = 0;                                              // IMUs in this epoch's solution
 };
 
 }  // namespace iceload

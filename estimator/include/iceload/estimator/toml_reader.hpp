@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "iceload/estimator/error.hpp"
 #include "iceload/estimator/geometry.hpp"
@@ -21,6 +22,7 @@ class TomlTable {
   void read(std::string_view key, int& value, int min, int max);
   void read(std::string_view key, bool& value);
   void read(std::string_view key, std::string& value);
+  void read(std::string_view key, std::vector<double>& value, double min, double max);
   void read_vec3(std::string_view key, Vec3& value);  // array of three numbers
   bool has(std::string_view key) const { return table_.contains(key); }
   // A required key: error when absent.

@@ -1,0 +1,103 @@
+// GNSS-aided inertial navigation at CO (the aided pipeline, step 2): an error-state
+// (multiplicative) extended Kalman filter. The nominal state — attitude q_nb, velocity v_n and
+// position p_n of CO (local NED), accelerometer bias b_a and gyro bias b_g (body axes, of the
+// virtual accelerometer at CO and of the mean gyro) — is integrated from every IMU epoch; the
+// 15-dimensional error state δx = (δθ, δv, δp, δb_a, δb_g), with the true attitude
+// R_nb = R̂_nb Exp(δθ) (body-frame perturbation, Solà 2017 §7), carries the covariance and is
+// corrected by GNSS position at the antenna lever arm and by the gyrocompass, then folded back
+// into the nominal state. Nothing assumes that the ship is not accelerating: the direction of
+// gravity is known from the attitude, and the attitude from the gyros held by GNSS.
+//
+// Continuous error dynamics (ω̂ = ω_m − b̂_g, f̂ = f_m − b̂_a):
+//   δθ̇ = −[ω̂]× δθ − δb_g − w_g
+//   δv̇ = −R̂ [f̂]× δθ − R̂ δb_a − R̂ w_a
+//   δṗ = δv
+//   δḃ_a = w_ba,  δḃ_g = w_bg   (random walks)
+// The covariance is propagated with Φ = I + F Δt + ½ (F Δt)² over `covariance_interval` (the
+// error dynamics are slow against 100 Hz), the nominal state at every epoch.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "iceload/estimator/geometry.hpp"
+
+namespace iceload {
+
+struct AidedInsOptions {
+  double accel_noise = 5.0e-4;         // m/s²/√Hz, virtual accelerometer at CO (VRW)
+  double gyro_noise = 1.2e-4;          // rad/s/√Hz, mean gyro (ARW)
+  double accel_bias_walk = 5.0e-5;     // m/s²/√s
+  double gyro_bias_walk = 6.0e-6;      // rad/s/√s
+  double sigma_gnss_horizontal = 0.5;  // m
+  double sigma_gnss_vertical = 1.0;    // m
+  double sigma_heading = 0.2 * kDegToRad;
+  double covariance_interval = 0.1;  // s
+  bool earth_rotation = false;       // gyros see Earth's rate (real logs; the simulator's
+                                     // world does not rotate)
+  double init_sigma_roll_pitch = 2.0 * kDegToRad;
+  double init_sigma_heading = 1.0 * kDegToRad;
+  double init_sigma_velocity = 0.5;      // m/s
+  double init_sigma_position = 1.0;      // m
+  double init_sigma_accel_bias = 0.02;   // m/s²
+  double init_sigma_gyro_bias = 2.0e-3;  // rad/s
+};
+
+class AidedIns {
+ public:
+  static constexpr int N = 15;
+  using Cov = Eigen::Matrix<double, N, N>;
+  // Error-state blocks.
+  static constexpr int kTheta = 0, kVel = 3, kPos = 6, kBa = 9, kBg = 12;
+
+  AidedIns(const AidedInsOptions& options, double gravity, double latitude_deg = 0.0);
+
+  void initialize(const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n);
+  bool initialized() const { return initialized_; }
+
+  // One IMU interval of length dt ending now: f_b specific force at CO and ω_b (both means over
+  // the interval, body axes, as measured).
+  void propagate(double dt, const Vec3& f_b, const Vec3& omega_b);
+  // Brings the covariance up to the nominal state's time (done before every update).
+  void flush_covariance();
+
+  // GNSS antenna position (local NED) at lever arm l_b, `dt_back` seconds before now (≥ 0; the
+  // fix is compared with the nominal position extrapolated back). Returns the NIS (3 dof).
+  double update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back = 0.0);
+  // Gyrocompass heading (rad). Returns the NIS (1 dof).
+  double update_heading(double heading, double dt_back = 0.0);
+
+  const Eigen::Quaterniond& q_nb() const { return q_nb_; }
+  Mat3 R_nb() const { return q_nb_.toRotationMatrix(); }
+  const Vec3& v_n() const { return v_n_; }
+  const Vec3& p_n() const { return p_n_; }
+  const Vec3& accel_bias() const { return b_a_; }
+  const Vec3& gyro_bias() const { return b_g_; }
+  const Cov& P() const { return P_; }
+  // Angular rate of the body relative to NED, bias- (and Earth-rate-) corrected, last epoch.
+  const Vec3& omega_b() const { return omega_b_; }
+  // Inertial acceleration of CO in body axes, a_b = f̂ + R̂ᵀ g_n (minus Coriolis on a rotating
+  // Earth), last epoch; and the Jacobian of its error with respect to δx (the slowly varying
+  // part of its uncertainty): δa_b = [R̂ᵀ g_n]× δθ − δb_a.
+  const Vec3& a_b() const { return a_b_; }
+  Eigen::Matrix<double, 3, N> a_b_jacobian() const;
+
+ private:
+  AidedInsOptions opt_;
+  double gravity_;
+  Vec3 omega_ie_n_ = Vec3::Zero();
+  bool initialized_ = false;
+  Eigen::Quaterniond q_nb_ = Eigen::Quaterniond::Identity();
+  Vec3 v_n_ = Vec3::Zero(), p_n_ = Vec3::Zero(), b_a_ = Vec3::Zero(), b_g_ = Vec3::Zero();
+  Cov P_ = Cov::Zero();
+  Vec3 omega_b_ = Vec3::Zero(), a_b_ = Vec3::Zero();
+  // Averages over the pending covariance interval.
+  double pending_dt_ = 0.0;
+  Vec3 pending_f_ = Vec3::Zero(), pending_omega_ = Vec3::Zero();
+
+  void inject(const Eigen::Matrix<double, N, 1>& dx);
+  template <int M>
+  double update(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, N>& H,
+                const Eigen::Matrix<double, M, M>& R);
+};
+
+}  // namespace iceload

@@ -1,0 +1,94 @@
+// The aided pipeline (`--pipeline aided`): iceload's improvement on the paper's method.
+//   IMU axes → body axes (installation angles after calibration)
+//   → virtual accelerometer at CO by weighted least squares with the gyro rate (f_0, α), any
+//     three or more working IMUs (WlsAccelerometer)
+//   → GNSS-aided error-state INS (AidedIns): attitude, velocity, position, biases — gravity is
+//     removed with the INS attitude, with no assumption that the ship is not accelerating
+//   → Newton's law with the full rigid-body and added-mass model (Fossen (6.1): M ν̇ + C(ν) ν,
+//     the Coriolis–centripetal and Munk terms the paper leaves out) minus the load models of §3.4
+//     → the residual, measured by the load filter (LoadFilter) whose state is the ice load
+//   → ice load and its standard deviation; NIS of every update; IMU fault handling.
+// Estimated DoFs: surge, sway, yaw (heave, roll and pitch need the hydrostatic and radiation
+// model the vessel description does not carry; docs/accuracy.md).
+#pragma once
+
+#include <optional>
+
+#include "iceload/estimator/bseries.hpp"
+#include "iceload/estimator/geodetic.hpp"
+#include "iceload/estimator/load_filter.hpp"
+#include "iceload/estimator/pipeline.hpp"
+#include "iceload/estimator/wls_accelerometer.hpp"
+
+namespace iceload {
+
+// A windowed mean of a filter's NIS against its χ² expectation (k dof).
+class NisMonitor {
+ public:
+  NisMonitor(std::string name, double dof, double window)
+      : name_(std::move(name)), dof_(dof), window_(window) {}
+  // Adds one NIS at time t; returns a message when the windowed mean leaves or re-enters the
+  // 99.7 % band of its expectation.
+  std::optional<std::string> add(double t, double nis);
+  double mean() const { return mean_; }
+
+ private:
+  std::string name_;
+  double dof_, window_;
+  double mean_ = 0.0, t_last_ = 0.0, n_eff_ = 0.0;
+  bool started_ = false, outside_ = false;
+};
+
+class AidedPipeline final : public Pipeline {
+ public:
+  AidedPipeline(const VesselParams& vessel, const PipelineOptions& options);
+
+  std::string_view name() const override { return "aided"; }
+  std::array<bool, 6> estimated_dofs() const override {
+    return {true, true, false, false, false, true};
+  }
+  bool tolerates_imu_faults() const override { return true; }
+  bool reports_uncertainty() const override { return true; }
+  LoadFilter* load_filter() override { return &load_; }
+
+  void on_gnss(const GnssFix& fix) override;
+  void on_heading(const HeadingSample& sample) override;
+  void on_wind(const WindSample& sample) override;
+  void on_propulsion(const PropulsionSample& sample) override;
+  bool on_imu(const ImuEpoch& epoch, Estimate& out) override;
+
+  const AidedIns& ins() const { return ins_; }
+  const WlsAccelerometer& virtual_accelerometer() const { return wls_; }
+  uint32_t imu_mask() const { return mask_; }
+
+ private:
+  uint32_t select_imus(const ImuEpoch& epoch);
+  void apply_aiding(double t);
+
+  VesselParams vessel_;
+  AidedOptions opt_;
+  const BSeries& bseries_;
+  WlsAccelerometer wls_;
+  std::array<Mat3, kMaxImus> R_bs_;
+  AidedIns ins_;
+  LoadFilter load_;
+  std::optional<LocalNed> ned_;
+
+  // IMU health: in use, and since when a dropped one has been valid again.
+  uint32_t mask_ = 0;
+  std::array<double, kMaxImus> valid_since_{};
+  bool unusable_reported_ = false;
+
+  double t_ins_ = 0.0, t_load_ = 0.0;
+  std::optional<HeadingSample> heading_, pending_heading_;
+  std::optional<WindSample> wind_;
+  std::optional<PropulsionSample> propulsion_;
+  std::optional<std::pair<double, Vec3>> last_fix_, pending_fix_;  // time, antenna NED
+  std::optional<std::pair<double, Vec3>> init_fix_;
+  // Angular-acceleration bias of the WLS solution against the differentiated gyros.
+  Vec3 alpha_bias_ = Vec3::Zero(), omega_prev_ = Vec3::Zero();
+  double nis_gnss_ = std::nan(""), nis_heading_ = std::nan("");
+  NisMonitor gnss_monitor_, heading_monitor_, load_monitor_;
+};
+
+}  // namespace iceload

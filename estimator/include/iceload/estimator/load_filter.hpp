@@ -1,0 +1,63 @@
+// The ice load as a state (the aided pipeline, step 3): per DoF a second-order process — the
+// load τ and its rate τ̇, with τ̇ a random walk (an integrated random walk: d/dt (τ, τ̇) = (τ̇, w),
+// w white of density q) — measured by the Newton residual r = M ν̇ + C(ν) ν − τ_prop − τ_hydro −
+// τ_wind − τ_restoring of each IMU epoch with white noise of variance σ_r² (from the virtual
+// accelerometer's noise). The process noise follows from a bandwidth: q = (2π f_c)² σ_r² Δt, so
+// the filter's steady-state cut-off is ≈ f_c whatever the DoF's units.
+//
+// A Kalman filter runs causally; with history kept, a Rauch–Tung–Striebel pass gives the smoothed
+// load over a whole log (zero lag). The DoFs are filtered independently (the residual noise's
+// cross-correlations between DoFs are left out).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "iceload/estimator/geometry.hpp"
+
+namespace iceload {
+
+class LoadFilter {
+ public:
+  struct DofState {
+    Vec2 x = Vec2::Zero();                            // τ, τ̇
+    Eigen::Matrix2d P = Eigen::Matrix2d::Identity();  // covariance
+  };
+  struct Smoothed {
+    Vec6 load = Vec6::Zero();
+    Vec6 sigma = Vec6::Zero();         // standard deviation of the smoothed load (white part)
+    Vec6 causal_sigma = Vec6::Zero();  // the causal filter's, at the same epoch
+  };
+
+  LoadFilter(double bandwidth_hz, const std::array<bool, 6>& dofs)
+      : f_c_(bandwidth_hz), dofs_(dofs) {}
+
+  // Record every epoch for the smoother (memory: 1 + 6 doubles per epoch and estimated DoF).
+  void keep_history(bool keep) { keep_history_ = keep; }
+
+  // One epoch dt after the last: residual r and its white-noise variance per DoF. Returns the
+  // normalised innovation squared summed over the DoFs (its dof count is the number of DoFs).
+  double update(double dt, const Vec6& residual, const Vec6& variance);
+
+  Vec6 load() const;
+  Vec6 sigma() const;  // standard deviation of the causal estimate (white part)
+  bool initialized() const { return initialized_; }
+  long epochs() const { return epochs_; }
+
+  // The RTS pass over the kept history, oldest first (one entry per update()).
+  std::vector<Smoothed> smooth() const;
+
+ private:
+  struct Record {  // one DoF at one epoch: filtered state and the process noise that led to it
+    double x0, x1, p00, p01, p11, q;
+  };
+  double f_c_;
+  std::array<bool, 6> dofs_;
+  bool keep_history_ = false, initialized_ = false;
+  long epochs_ = 0;
+  std::array<DofState, 6> s_;
+  std::vector<double> dt_history_;
+  std::vector<Record> history_;  // epoch-major, estimated DoFs only
+};
+
+}  // namespace iceload
