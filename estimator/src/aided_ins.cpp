@@ -24,7 +24,8 @@ AidedIns::AidedIns(const AidedInsOptions& options, double gravity, double latitu
   }
 }
 
-void AidedIns::initialize(const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n) {
+void AidedIns::initialize(double t, const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n) {
+  t_ = t;
   q_nb_ = Eigen::Quaterniond(R_nb).normalized();
   v_n_ = v_n;
   p_n_ = p_n;
@@ -47,9 +48,24 @@ void AidedIns::initialize(const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n) {
                                                   opt_.init_sigma_gyro_bias);
   pending_dt_ = 0.0;
   initialized_ = true;
+  nodes_.clear();
+  node_count_ = 0;
+  add_node(Cov::Identity());
+}
+
+void AidedIns::add_node(const Cov& Phi) {
+  ++node_count_;
+  if (!keep_history_) return;
+  Node n;
+  n.t = t_;
+  n.Phi = Phi;
+  n.P_pred = P_;
+  n.P_filt = P_;
+  nodes_.push_back(n);
 }
 
 void AidedIns::propagate(double dt, const Vec3& f_m, const Vec3& omega_m) {
+  t_ += dt;
   const Mat3 R0 = q_nb_.toRotationMatrix();
   // Body rate relative to NED and the specific force, bias-corrected.
   omega_b_ = omega_m - b_g_ - R0.transpose() * omega_ie_n_;
@@ -94,6 +110,7 @@ void AidedIns::flush_covariance() {
   Q.block<3, 3>(kBg, kBg).diagonal().setConstant(opt_.gyro_bias_walk * opt_.gyro_bias_walk * dt);
   P_ = Phi * P_ * Phi.transpose() + Q;
   P_ = 0.5 * (P_ + P_.transpose());
+  add_node(Phi);
   pending_dt_ = 0.0;
   pending_f_.setZero();
   pending_omega_.setZero();
@@ -113,7 +130,12 @@ double AidedIns::update(const Eigen::Matrix<double, M, 1>& residual,
   // Joseph form keeps P symmetric and positive.
   const Cov IKH = Cov::Identity() - K * H;
   P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
-  inject(K * residual);
+  const ErrorState dx = K * residual;
+  inject(dx);
+  if (keep_history_) {
+    nodes_.back().delta += dx;
+    nodes_.back().P_filt = P_;
+  }
   return nis;
 }
 
@@ -157,6 +179,23 @@ double AidedIns::update_heading(double heading, double dt_back) {
   r(0) = wrap_pi(heading - predicted);
   Rm(0) = opt_.sigma_heading * opt_.sigma_heading;
   return update<1>(r, H, Rm);
+}
+
+std::vector<AidedIns::SmoothedNode> AidedIns::smooth() const {
+  std::vector<SmoothedNode> out(nodes_.size());
+  if (nodes_.empty()) return out;
+  out.back().P = nodes_.back().P_filt;
+  for (size_t k = nodes_.size() - 1; k-- > 0;) {
+    const Node& now = nodes_[k];
+    const Node& next = nodes_[k + 1];
+    const Eigen::LLT<Cov> llt(next.P_pred);
+    // C = P_k Φᵀ P⁻¹  ⇔  Cᵀ = P⁻¹ Φ P_k (P symmetric).
+    const Cov C = llt.solve(next.Phi * now.P_filt).transpose();
+    out[k].error = C * (out[k + 1].error + next.delta);
+    out[k].P = now.P_filt + C * (out[k + 1].P - next.P_pred) * C.transpose();
+    out[k].P = (0.5 * (out[k].P + out[k].P.transpose())).eval();
+  }
+  return out;
 }
 
 Eigen::Matrix<double, 3, AidedIns::N> AidedIns::a_b_jacobian() const {

@@ -7,6 +7,14 @@
 namespace iceload {
 namespace {
 
+constexpr std::array<int, 3> kPlanarDofs = {0, 1, 5};  // X, Y, N in (X, Y, Z, K, M, N)
+
+Vec6 planar6(const Vec3& xyn) {
+  Vec6 load = unestimated_load();
+  load(0) = xyn.x(), load(1) = xyn.y(), load(5) = xyn.z();
+  return load;
+}
+
 std::vector<Vec3> lever_arms(const VesselParams& vessel) {
   std::vector<Vec3> l;
   for (const ImuMount& m : vessel.imus)
@@ -34,18 +42,17 @@ std::optional<std::string> NisMonitor::add(double t, double nis) {
   const double a = started_ ? std::min(1.0, (t - t_last_) / window_) : 1.0;
   mean_ += a * (nis - mean_);
   n_eff_ = started_ ? (1.0 - a) * n_eff_ + 1.0 : 1.0;
+  if (!started_) t_first_ = t;
   t_last_ = t;
   started_ = true;
-  if (n_eff_ < 10.0) return std::nullopt;
-  // The mean of n χ²(k) values: k ± 3 √(2k/n).
-  const double band = 3.0 * std::sqrt(2.0 * dof_ / n_eff_);
-  const bool outside = std::abs(mean_ - dof_) > band;
+  if (n_eff_ < 10.0 || t - t_first_ < window_) return std::nullopt;
+  const bool outside = mean_ > 2.0 * dof_;
   if (outside == outside_) return std::nullopt;
   outside_ = outside;
-  return outside
-             ? fmt::format("{} NIS mean {:.2f} over the last {:.0f} s is outside {:.2f} ± {:.2f}",
-                           name_, mean_, window_, dof_, band)
-             : fmt::format("{} NIS back within its band ({:.2f})", name_, mean_);
+  return outside ? fmt::format("{} NIS mean {:.2f} over the last {:.0f} s is above 2 × {:.0f}: "
+                               "the filter is overconfident",
+                               name_, mean_, window_, dof_)
+                 : fmt::format("{} NIS mean back below 2 × {:.0f} ({:.2f})", name_, dof_, mean_);
 }
 
 AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& options)
@@ -53,11 +60,11 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
       opt_(options.aided),
       bseries_(BSeries::standard()),
       wls_(lever_arms(vessel), accel_sigmas(vessel, options.aided), options.max_condition),
+      body_(rigid_body_model(vessel)),
       ins_(options.aided.ins, vessel.env.gravity, latitude_of(vessel)),
       load_(options.aided.load_bandwidth, {true, true, false, false, false, true}),
       gnss_monitor_("GNSS", 3.0, options.aided.nis_window),
-      heading_monitor_("heading", 1.0, options.aided.nis_window),
-      load_monitor_("load", 3.0, options.aided.nis_window) {
+      heading_monitor_("heading", 1.0, options.aided.nis_window) {
   for (size_t k = 0; k < vessel_.imus.size(); ++k) {
     R_bs_[k] = R_nb_from_euler(vessel_.imus[k].installation);
   }
@@ -65,6 +72,54 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
   if (vessel_.gnss.has_origin) {
     ned_.emplace(vessel_.gnss.origin_lat_deg, vessel_.gnss.origin_lon_deg, vessel_.gnss.origin_alt);
   }
+}
+
+AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Vec3& alpha_b,
+                                                      const Vec3& v_b, const Vec3& omega_b,
+                                                      const Vec3& euler) const {
+  const double u = v_b.x(), v = v_b.y();
+  const double psi_dot = (T_euler(euler) * omega_b).z();
+  const Vec6 inertia = newton_inertia_load(body_, a_b, alpha_b, v_b, omega_b);
+  PlanarLoads L;
+  L.inertia = Vec3(inertia(0), inertia(1), inertia(5));
+  L.prop = propulsion_load(vessel_, bseries_, propulsion_->state, u).tau;
+  L.hydro = hydrodynamic_load(vessel_, u, v, psi_dot);
+  L.wind = wind_load(vessel_, wind_->speed, wind_->angle);
+  return L;
+}
+
+// ∂(load)/∂δx by central differences in (a_b, v_b, ω_b), chained with δa_b = [g_b]× δθ − δb_a,
+// δv_b = R̂ᵀ δv_n + [v_b]× δθ and δω_b = −δb_g.
+AidedPipeline::LoadJacobians AidedPipeline::load_jacobians(const Vec3& a_b, const Vec3& alpha_b,
+                                                          const Vec3& v_b, const Vec3& omega_b,
+                                                          const Vec3& euler,
+                                                          const Mat3& R_nb) const {
+  using Mat3x9 = Eigen::Matrix<double, 3, 9>;
+  Mat3x9 d_inertia, d_prop, d_hydro;
+  const double h[3] = {1e-4, 1e-4, 1e-6};  // m/s², m/s, rad/s
+  for (int c = 0; c < 9; ++c) {
+    Vec3 a_p = a_b, a_m = a_b, v_p = v_b, v_m = v_b, w_p = omega_b, w_m = omega_b;
+    const int group = c / 3, axis = c % 3;
+    Vec3& xp = group == 0 ? a_p : (group == 1 ? v_p : w_p);
+    Vec3& xm = group == 0 ? a_m : (group == 1 ? v_m : w_m);
+    xp(axis) += h[group];
+    xm(axis) -= h[group];
+    const PlanarLoads Lp = planar_loads(a_p, alpha_b, v_p, w_p, euler);
+    const PlanarLoads Lm = planar_loads(a_m, alpha_b, v_m, w_m, euler);
+    d_inertia.col(c) = (Lp.inertia - Lm.inertia) / (2.0 * h[group]);
+    d_prop.col(c) = (Lp.prop - Lm.prop) / (2.0 * h[group]);
+    d_hydro.col(c) = (Lp.hydro - Lm.hydro) / (2.0 * h[group]);
+  }
+  Eigen::Matrix<double, 9, AidedIns::N> chain = Eigen::Matrix<double, 9, AidedIns::N>::Zero();
+  chain.block<3, AidedIns::N>(0, 0) = ins_.a_b_jacobian();
+  chain.block<3, 3>(3, AidedIns::kVel) = R_nb.transpose();
+  chain.block<3, 3>(3, AidedIns::kTheta) = skew(v_b);
+  chain.block<3, 3>(6, AidedIns::kBg) = -Mat3::Identity();
+  LoadJacobians J;
+  J.inertia = d_inertia * chain;
+  J.prop = d_prop * chain;
+  J.hydro = d_hydro * chain;
+  return J;
 }
 
 void AidedPipeline::on_heading(const HeadingSample& sample) {
@@ -164,7 +219,7 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
     const Mat3 R_nb = R_nb_from_euler(Vec3(roll, pitch, heading_->heading));
     const Vec3 v_n =
         (last_fix_->second - init_fix_->second) / (last_fix_->first - init_fix_->first);
-    ins_.initialize(R_nb, v_n, last_fix_->second - R_nb * vessel_.gnss.lever_arm_b);
+    ins_.initialize(epoch.t, R_nb, v_n, last_fix_->second - R_nb * vessel_.gnss.lever_arm_b);
     pending_fix_.reset();
     pending_heading_.reset();
     t_ins_ = epoch.t;
@@ -201,28 +256,18 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   out.imus_used = used;
 
   // Step 3: Newton's law with the full model; the residual measures the ice load.
-  const RigidBodyModel body = rigid_body_model(vessel_);
-  const double u = out.v_b.x(), v = out.v_b.y();
-  const double psi_dot = (T_euler(euler) * omega_b).z();
-  const Vec6 inertia = newton_inertia_load(body, out.a_b, out.alpha_b, out.v_b, omega_b);
-  const Vec3 prop = propulsion_load(vessel_, bseries_, propulsion_->state, u).tau;
-  const Vec3 hydro = hydrodynamic_load(vessel_, u, v, psi_dot);
-  const Vec3 wind = wind_load(vessel_, wind_->speed, wind_->angle);
-  auto planar = [](const Vec3& xyn) {
-    Vec6 load = unestimated_load();
-    load(0) = xyn.x(), load(1) = xyn.y(), load(5) = xyn.z();
-    return load;
-  };
-  out.inertia = planar(Vec3(inertia(0), inertia(1), inertia(5)));
-  out.prop = planar(prop);
-  out.hydro = planar(hydro);
-  out.wind = planar(wind);
+  const Vec3 alpha_b = out.alpha_b;
+  const PlanarLoads loads = planar_loads(out.a_b, alpha_b, out.v_b, omega_b, euler);
+  out.inertia = planar6(loads.inertia);
+  out.prop = planar6(loads.prop);
+  out.hydro = planar6(loads.hydro);
+  out.wind = planar6(loads.wind);
   const Vec6 residual = out.inertia - out.prop - out.hydro - out.wind;
 
   // White part of the residual's noise: the WLS covariance through the masses.
   const Mat6& C = wls_.covariance(mask);
-  const Vec3 m_t = Vec3::Constant(body.mass) + body.added_mass;
-  const double I_z = body.inertia.z() + body.added_inertia.z();
+  const Vec3 m_t = Vec3::Constant(body_.mass) + body_.added_mass;
+  const double I_z = body_.inertia.z() + body_.added_inertia.z();
   Vec6 var = Vec6::Zero();
   var(0) = m_t.x() * m_t.x() * C(0, 0);
   var(1) = m_t.y() * m_t.y() * C(1, 1);
@@ -230,32 +275,145 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   const double dt_load = load_.initialized() ? epoch.t - t_load_ : 0.0;
   t_load_ = epoch.t;
   out.nis_load = load_.update(dt_load, residual, var);
-  if (load_.epochs() > 1) {
-    if (auto m = load_monitor_.add(epoch.t, out.nis_load)) report(epoch.t, *m);
-  }
   out.ice = load_.load();
 
-  // Standard deviation: the filter's (white) part plus the slowly varying part from the INS
-  // (attitude and accelerometer bias through the mass, velocity through eq. (36)).
-  Eigen::Matrix<double, 2, AidedIns::N> J = ins_.a_b_jacobian().topRows<2>();
-  J.row(0) *= m_t.x();
-  J.row(1) *= m_t.y();
-  const double du = 1e-3;
-  const Vec3 dh_du = (hydrodynamic_load(vessel_, u + du, v, psi_dot) - hydro) / du;
-  const Vec3 dh_dv = (hydrodynamic_load(vessel_, u, v + du, psi_dot) - hydro) / du;
-  const Mat3 Rt = R_nb.transpose();
-  for (int r = 0; r < 2; ++r) {
-    const Eigen::RowVector3d dtau_dvb(r == 0 ? -dh_du.x() : -dh_du.y(),
-                                      r == 0 ? -dh_dv.x() : -dh_dv.y(), 0.0);
-    J.block<1, 3>(r, AidedIns::kVel) += dtau_dvb * Rt;
+  // The slowly varying part of the uncertainty, from the INS errors through every load that
+  // depends on the motion: refreshed at each new covariance node.
+  if (ins_.node_count() != jacobian_node_) {
+    jacobian_node_ = ins_.node_count();
+    jacobians_ = load_jacobians(out.a_b, alpha_b, out.v_b, omega_b, euler, R_nb);
+    const Eigen::Matrix<double, 3, AidedIns::N> J = jacobians_.residual();
+    slow_variance_ = (J * ins_.P() * J.transpose()).diagonal();
+    if (keep_history_) {
+      node_jacobians_.resize(static_cast<size_t>(jacobian_node_));
+      node_jacobians_.back() = jacobians_;
+    }
   }
-  const Eigen::Matrix2d slow = J * ins_.P() * J.transpose();
+  if (keep_history_) rows_.push_back({jacobian_node_ - 1, Vec3(var(0), var(1), var(5))});
   out.ice_sigma = load_.sigma();
-  out.ice_sigma(0) = std::sqrt(out.ice_sigma(0) * out.ice_sigma(0) + slow(0, 0));
-  out.ice_sigma(1) = std::sqrt(out.ice_sigma(1) * out.ice_sigma(1) + slow(1, 1));
+  for (int j = 0; j < 3; ++j) {
+    const int i = kPlanarDofs[j];
+    out.ice_sigma(i) = std::sqrt(out.ice_sigma(i) * out.ice_sigma(i) + slow_variance_(j));
+  }
   out.nis_gnss = nis_gnss_;
   out.nis_heading = nis_heading_;
   return true;
+}
+
+}  // namespace iceload
+
+namespace iceload {
+
+void AidedPipeline::keep_history() {
+  keep_history_ = true;
+  ins_.keep_history(true);
+}
+
+// The smoothed estimate: the INS's RTS pass gives, for every covariance node, the error of the
+// causal (filtered) nominal state; each row is corrected to first order through the Jacobians
+// of its node; the corrected residuals go through the load filter again and its RTS pass.
+void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
+                           const std::vector<std::string>& columns,
+                           const std::function<void(const std::vector<double>&)>& write) {
+  const std::vector<AidedIns::SmoothedNode> nodes = ins_.smooth();
+  auto col = [&](const std::string& name) {
+    for (size_t c = 0; c < columns.size(); ++c)
+      if (columns[c] == name) return static_cast<int>(c);
+    throw std::logic_error("estimate column missing: " + name);
+  };
+  const std::array<const char*, 3> dof = {"X", "Y", "N"};
+  std::array<int, 3> c_inertia{}, c_prop{}, c_hydro{}, c_wind{}, c_ice{}, c_sigma{};
+  for (int j = 0; j < 3; ++j) {
+    c_inertia[j] = col(fmt::format("inertia_{}", dof[j]));
+    c_prop[j] = col(fmt::format("prop_{}", dof[j]));
+    c_hydro[j] = col(fmt::format("hydro_{}", dof[j]));
+    c_wind[j] = col(fmt::format("wind_{}", dof[j]));
+    c_ice[j] = col(fmt::format("ice_{}", dof[j]));
+    c_sigma[j] = col(fmt::format("ice_sigma_{}", dof[j]));
+  }
+  const int c_t = col("t"), c_n = col("n"), c_roll = col("roll"), c_u = col("u"), c_p = col("p"),
+            c_ax = col("ax");
+  auto vec3_at = [](const std::vector<double>& row, int c) {
+    return Vec3(row[c], row[c + 1], row[c + 2]);
+  };
+  auto record = [&](size_t i) -> const RowRecord& {
+    if (i >= rows_.size()) throw std::logic_error("more causal rows than the pipeline produced");
+    return rows_[i];
+  };
+
+  // Pass 1: corrected residuals through the load filter, forward.
+  LoadFilter filter(opt_.load_bandwidth, estimated_dofs());
+  filter.keep_history(true);
+  std::vector<double> row;
+  {
+    CsvRowReader read = open_causal();
+    double t_prev = 0.0;
+    for (size_t i = 0; read(row); ++i) {
+      const RowRecord& rec = record(i);
+      const Vec3 correction =
+          node_jacobians_[rec.node].residual() * nodes[static_cast<size_t>(rec.node)].error;
+      Vec6 r = Vec6::Zero(), var = Vec6::Zero();
+      for (int j = 0; j < 3; ++j) {
+        const int k = kPlanarDofs[j];
+        r(k) = row[c_inertia[j]] - row[c_prop[j]] - row[c_hydro[j]] - row[c_wind[j]] +
+               correction(j);
+        var(k) = rec.variance(j);
+      }
+      const double t = row[c_t];
+      filter.update(i == 0 ? 0.0 : t - t_prev, r, var);
+      t_prev = t;
+    }
+  }
+  const std::vector<LoadFilter::Smoothed> loads = filter.smooth();
+
+  // Pass 2: every row corrected and written.
+  CsvRowReader read = open_causal();
+  const Vec3 g_n(0.0, 0.0, vessel_.env.gravity);
+  long slow_node = -1;
+  Vec3 slow = Vec3::Zero();
+  for (size_t i = 0; read(row); ++i) {
+    const RowRecord& rec = record(i);
+    const AidedIns::SmoothedNode& node = nodes[static_cast<size_t>(rec.node)];
+    const AidedIns::ErrorState& e = node.error;
+    const LoadJacobians& J = node_jacobians_[rec.node];
+    const Vec3 dtheta = e.segment<3>(AidedIns::kTheta);
+    const Mat3 R_nb = R_nb_from_euler(vec3_at(row, c_roll));
+    const Vec3 v_b = vec3_at(row, c_u);
+    // Motion, to first order in the smoothed error.
+    const Vec3 p_n = vec3_at(row, c_n) + e.segment<3>(AidedIns::kPos);
+    const Vec3 v_s = v_b + skew(v_b) * dtheta + R_nb.transpose() * e.segment<3>(AidedIns::kVel);
+    const Vec3 a_s = vec3_at(row, c_ax) + skew(R_nb.transpose() * g_n) * dtheta -
+                     e.segment<3>(AidedIns::kBa);
+    const Vec3 w_s = vec3_at(row, c_p) - e.segment<3>(AidedIns::kBg);
+    const Mat3 R_s = R_nb * Eigen::AngleAxisd(dtheta.norm(), dtheta.norm() > 0.0
+                                                                 ? Vec3(dtheta.normalized())
+                                                                 : Vec3::UnitX())
+                                .toRotationMatrix();
+    Vec3 euler = euler_from_R_nb(R_s);
+    for (int k = 0; k < 3; ++k) {
+      row[c_n + k] = p_n(k);
+      row[c_roll + k] = euler(k);
+      row[c_u + k] = v_s(k);
+      row[c_ax + k] = a_s(k);
+      row[c_p + k] = w_s(k);
+    }
+    // Loads: components corrected, the ice load and its uncertainty from the smoothers.
+    const Vec3 d_inertia = J.inertia * e, d_prop = J.prop * e, d_hydro = J.hydro * e;
+    if (rec.node != slow_node) {  // the INS part of the uncertainty, once per node
+      const Eigen::Matrix<double, 3, AidedIns::N> Jr = J.residual();
+      slow = (Jr * node.P * Jr.transpose()).diagonal();
+      slow_node = rec.node;
+    }
+    for (int j = 0; j < 3; ++j) {
+      const int k = kPlanarDofs[j];
+      row[c_inertia[j]] += d_inertia(j);
+      row[c_prop[j]] += d_prop(j);
+      row[c_hydro[j]] += d_hydro(j);
+      row[c_ice[j]] = loads[i].load(k);
+      row[c_sigma[j]] = std::sqrt(loads[i].sigma(k) * loads[i].sigma(k) + std::max(0.0, slow(j)));
+    }
+    write(row);
+  }
 }
 
 }  // namespace iceload

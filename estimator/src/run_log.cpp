@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 
 #include "iceload/estimator/error.hpp"
-#include "iceload/estimator/load_filter.hpp"
 
 namespace iceload {
 
@@ -176,12 +176,11 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
                                        const std::filesystem::path& out) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::unique_ptr<Pipeline> pipeline = make_pipeline(request.pipeline, vessel, request.options);
-  LoadFilter* smoother = request.smooth ? pipeline->load_filter() : nullptr;
-  if (request.smooth && !smoother) {
-    throw InputError(fmt::format(
-        "pipeline '{}' has no load filter to smooth (use --pipeline aided)", pipeline->name()));
+  if (request.smooth && !pipeline->can_smooth()) {
+    throw InputError(fmt::format("pipeline '{}' cannot smooth (use --pipeline aided)",
+                                 pipeline->name()));
   }
-  if (smoother) smoother->keep_history(true);
+  if (request.smooth) pipeline->keep_history();
   if (request.on_event) pipeline->set_event_sink(request.on_event);
   RunLogOptions log_options;
   log_options.imu_faults = pipeline->tolerates_imu_faults();
@@ -218,45 +217,39 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
         run_dir.string(), st.imu_epochs, st.gnss_fixes, st.headings, st.winds, st.propulsions));
   }
   writer.commit();
-  if (smoother) {
-    // RTS pass; the load filter's epochs are the estimates' rows, in order.
+  if (request.smooth) {
+    // The pipeline's smoothing pass rewrites the causal rows into the output.
     struct RemoveOnExit {
       std::filesystem::path p;
       ~RemoveOnExit() { std::filesystem::remove(p); }
     } remove_causal{causal_path};
-    const std::vector<LoadFilter::Smoothed> smoothed = smoother->smooth();
-    const long offset = static_cast<long>(smoothed.size()) - st.estimates;
-    if (offset < 0) throw std::logic_error("load filter history shorter than the estimates");
-    CsvOptions csv;
-    csv.allow_nan = true;  // NIS columns are NaN before the first update
-    CsvReader causal(causal_path, columns, csv);
     CsvWriter final_writer(out, columns, comment);
-    std::vector<int> ice_col(6, -1), sigma_col(6, -1);
+    auto open_causal = [&]() -> Pipeline::CsvRowReader {
+      CsvOptions csv;
+      csv.allow_nan = true;  // NIS columns are NaN before the first update
+      auto reader = std::make_shared<CsvReader>(causal_path, columns, csv);
+      return [reader](std::vector<double>& values) {
+        if (!reader->next()) return false;
+        values.assign(reader->values().begin(), reader->values().end());
+        return true;
+      };
+    };
+    std::array<size_t, 6> ice_column{};
     for (int i = 0; i < 6; ++i) {
-      if (!summary.dofs[i]) continue;
-      for (size_t c = 0; c < columns.size(); ++c) {
-        if (columns[c] == fmt::format("ice_{}", kDofNames[i])) ice_col[i] = static_cast<int>(c);
-        if (columns[c] == fmt::format("ice_sigma_{}", kDofNames[i]))
-          sigma_col[i] = static_cast<int>(c);
-      }
+      const auto it = std::find(columns.begin(), columns.end(), fmt::format("ice_{}", kDofNames[i]));
+      ice_column[i] = static_cast<size_t>(it - columns.begin());
     }
     ice_sum.setZero();
-    for (long k = 0; causal.next(); ++k) {
-      row.assign(causal.values().begin(), causal.values().end());
-      const LoadFilter::Smoothed& sm = smoothed[static_cast<size_t>(k + offset)];
+    long rows_written = 0;
+    pipeline->smooth(open_causal, columns, [&](const std::vector<double>& smoothed) {
+      final_writer.row(smoothed);
       for (int i = 0; i < 6; ++i) {
-        if (ice_col[i] < 0) continue;
-        row[ice_col[i]] = sm.load(i);
-        ice_sum(i) += sm.load(i);
-        // The causal row's slow (INS) part stays; the white part becomes the smoother's.
-        if (sigma_col[i] >= 0) {
-          const double total = row[sigma_col[i]], white = sm.causal_sigma(i);
-          row[sigma_col[i]] =
-              std::sqrt(std::max(0.0, total * total - white * white) + sm.sigma(i) * sm.sigma(i));
-        }
+        if (summary.dofs[i]) ice_sum(i) += smoothed[ice_column[i]];
       }
-      final_writer.row(row);
-    }
+      ++rows_written;
+    });
+    if (rows_written != st.estimates)
+      throw std::logic_error("the smoother wrote a different number of rows");
     final_writer.commit();
   }
   for (int i = 0; i < 6; ++i) {

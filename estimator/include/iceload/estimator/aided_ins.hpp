@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "iceload/estimator/geometry.hpp"
 
@@ -30,7 +31,7 @@ struct AidedInsOptions {
   double gyro_bias_walk = 6.0e-6;      // rad/s/√s
   double sigma_gnss_horizontal = 0.5;  // m
   double sigma_gnss_vertical = 1.0;    // m
-  double sigma_heading = 0.2 * kDegToRad;
+  double sigma_heading = 0.2 * kDegToRad;  // gyrocompass: twice its 0.1° static accuracy
   double covariance_interval = 0.1;  // s
   bool earth_rotation = false;       // gyros see Earth's rate (real logs; the simulator's
                                      // world does not rotate)
@@ -38,7 +39,7 @@ struct AidedInsOptions {
   double init_sigma_heading = 1.0 * kDegToRad;
   double init_sigma_velocity = 0.5;      // m/s
   double init_sigma_position = 1.0;      // m
-  double init_sigma_accel_bias = 0.02;   // m/s²
+  double init_sigma_accel_bias = 0.002;  // m/s² (0.2 mg: a MEMS turn-on bias)
   double init_sigma_gyro_bias = 2.0e-3;  // rad/s
 };
 
@@ -46,12 +47,37 @@ class AidedIns {
  public:
   static constexpr int N = 15;
   using Cov = Eigen::Matrix<double, N, N>;
+  using ErrorState = Eigen::Matrix<double, N, 1>;
+  // One covariance epoch, kept for the RTS smoother: Φ from the previous node, the covariance
+  // predicted to this node and filtered by every update at it, and the sum of the corrections
+  // those updates folded into the nominal state.
+  struct Node {
+    double t = 0.0;
+    Cov Phi = Cov::Identity(), P_pred = Cov::Zero(), P_filt = Cov::Zero();
+    ErrorState delta = ErrorState::Zero();
+  };
   // Error-state blocks.
   static constexpr int kTheta = 0, kVel = 3, kPos = 6, kBa = 9, kBg = 12;
 
   AidedIns(const AidedInsOptions& options, double gravity, double latitude_deg = 0.0);
 
-  void initialize(const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n);
+  // Starts the filter at time t.
+  void initialize(double t, const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n);
+  double time() const { return t_; }
+
+  // Keep every node (≈ 5.5 kB each, one per covariance interval or update time) for smooth().
+  void keep_history(bool keep) { keep_history_ = keep; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  // Number of nodes so far (counted whether or not they are kept).
+  long node_count() const { return node_count_; }
+  // The RTS pass (Rauch–Tung–Striebel in error-state form): for every kept node the smoothed
+  // error of the filtered nominal state, e_k = C_k (e_{k+1} + δ_{k+1}), C_k = P_k Φᵀ P⁻_{k+1}⁻¹,
+  // and its covariance.
+  struct SmoothedNode {
+    ErrorState error = ErrorState::Zero();
+    Cov P = Cov::Zero();
+  };
+  std::vector<SmoothedNode> smooth() const;
   bool initialized() const { return initialized_; }
 
   // One IMU interval of length dt ending now: f_b specific force at CO and ω_b (both means over
@@ -89,6 +115,11 @@ class AidedIns {
   Eigen::Quaterniond q_nb_ = Eigen::Quaterniond::Identity();
   Vec3 v_n_ = Vec3::Zero(), p_n_ = Vec3::Zero(), b_a_ = Vec3::Zero(), b_g_ = Vec3::Zero();
   Cov P_ = Cov::Zero();
+  double t_ = 0.0;
+  bool keep_history_ = false;
+  long node_count_ = 0;
+  std::vector<Node> nodes_;
+  void add_node(const Cov& Phi);
   Vec3 omega_b_ = Vec3::Zero(), a_b_ = Vec3::Zero();
   // Averages over the pending covariance interval.
   double pending_dt_ = 0.0;

@@ -22,20 +22,23 @@
 
 namespace iceload {
 
-// A windowed mean of a filter's NIS against its χ² expectation (k dof).
+// A windowed mean of a filter's NIS against its χ² expectation (k dof). Only the side that
+// matters for trusting the reported uncertainty is flagged: a mean above 2k (the filter is
+// overconfident: innovations larger than it predicts). A mean well below k (conservative noise
+// settings) is visible in the nis_* columns.
 class NisMonitor {
  public:
   NisMonitor(std::string name, double dof, double window)
       : name_(std::move(name)), dof_(dof), window_(window) {}
-  // Adds one NIS at time t; returns a message when the windowed mean leaves or re-enters the
-  // 99.7 % band of its expectation.
+  // Adds one NIS at time t; returns a message when the windowed mean rises above 2k or falls
+  // back (not during the first window, while the filter settles).
   std::optional<std::string> add(double t, double nis);
   double mean() const { return mean_; }
 
  private:
   std::string name_;
   double dof_, window_;
-  double mean_ = 0.0, t_last_ = 0.0, n_eff_ = 0.0;
+  double mean_ = 0.0, t_first_ = 0.0, t_last_ = 0.0, n_eff_ = 0.0;
   bool started_ = false, outside_ = false;
 };
 
@@ -49,7 +52,11 @@ class AidedPipeline final : public Pipeline {
   }
   bool tolerates_imu_faults() const override { return true; }
   bool reports_uncertainty() const override { return true; }
-  LoadFilter* load_filter() override { return &load_; }
+  bool can_smooth() const override { return true; }
+  void keep_history() override;
+  void smooth(const std::function<CsvRowReader()>& open_causal,
+              const std::vector<std::string>& columns,
+              const std::function<void(const std::vector<double>&)>& write) override;
 
   void on_gnss(const GnssFix& fix) override;
   void on_heading(const HeadingSample& sample) override;
@@ -62,14 +69,35 @@ class AidedPipeline final : public Pipeline {
   uint32_t imu_mask() const { return mask_; }
 
  private:
+  // Surge, sway and yaw components of eq. (1) at a motion state.
+  struct PlanarLoads {
+    Vec3 inertia, prop, hydro, wind;
+  };
+  // Their Jacobians with respect to the INS error state (wind does not depend on it).
+  struct LoadJacobians {
+    using Mat = Eigen::Matrix<double, 3, AidedIns::N>;
+    Mat inertia = Mat::Zero(), prop = Mat::Zero(), hydro = Mat::Zero();
+    Mat residual() const { return inertia - prop - hydro; }
+  };
+  // What the smoother needs of each estimate row.
+  struct RowRecord {
+    long node = 0;          // INS node (and Jacobians) the row belongs to
+    Vec3 variance;          // white variance of the residual (X, Y, N)
+  };
+
   uint32_t select_imus(const ImuEpoch& epoch);
   void apply_aiding(double t);
+  PlanarLoads planar_loads(const Vec3& a_b, const Vec3& alpha_b, const Vec3& v_b,
+                           const Vec3& omega_b, const Vec3& euler) const;
+  LoadJacobians load_jacobians(const Vec3& a_b, const Vec3& alpha_b, const Vec3& v_b,
+                               const Vec3& omega_b, const Vec3& euler, const Mat3& R_nb) const;
 
   VesselParams vessel_;
   AidedOptions opt_;
   const BSeries& bseries_;
   WlsAccelerometer wls_;
   std::array<Mat3, kMaxImus> R_bs_;
+  RigidBodyModel body_;
   AidedIns ins_;
   LoadFilter load_;
   std::optional<LocalNed> ned_;
@@ -88,7 +116,15 @@ class AidedPipeline final : public Pipeline {
   // Angular-acceleration bias of the WLS solution against the differentiated gyros.
   Vec3 alpha_bias_ = Vec3::Zero(), omega_prev_ = Vec3::Zero();
   double nis_gnss_ = std::nan(""), nis_heading_ = std::nan("");
-  NisMonitor gnss_monitor_, heading_monitor_, load_monitor_;
+  NisMonitor gnss_monitor_, heading_monitor_;
+  // Uncertainty from the INS, refreshed at each covariance node.
+  long jacobian_node_ = -1;
+  LoadJacobians jacobians_;
+  Vec3 slow_variance_ = Vec3::Zero();
+  // History for the smoother.
+  bool keep_history_ = false;
+  std::vector<LoadJacobians> node_jacobians_;  // by INS node
+  std::vector<RowRecord> rows_;
 };
 
 }  // namespace iceload

@@ -19,8 +19,6 @@
 
 namespace iceload {
 
-class LoadFilter;
-
 class Pipeline {
  public:
   virtual ~Pipeline() = default;
@@ -40,8 +38,17 @@ class Pipeline {
   virtual bool tolerates_imu_faults() const { return false; }
   // Whether estimates carry ice_sigma and the NIS columns.
   virtual bool reports_uncertainty() const { return false; }
-  // The load filter whose history an RTS pass smooths, or null if the pipeline cannot smooth.
-  virtual LoadFilter* load_filter() { return nullptr; }
+  // Smoothing over a whole log: keep_history() before the causal pass; after it, smooth()
+  // reads the causal rows (`open_causal` opens them afresh, as often as needed; the reader
+  // returns false at the end) and writes the smoothed rows, same columns, in order.
+  using CsvRowReader = std::function<bool(std::vector<double>& row)>;
+  virtual bool can_smooth() const { return false; }
+  virtual void keep_history() {}
+  virtual void smooth(const std::function<CsvRowReader()>& open_causal,
+                      const std::vector<std::string>& columns,
+                      const std::function<void(const std::vector<double>&)>& write) {
+    (void)open_causal, (void)columns, (void)write;
+  }
 
   // Events worth telling the user (an IMU dropped or taken back, an inconsistent filter).
   using EventSink = std::function<void(double t, const std::string& message)>;
