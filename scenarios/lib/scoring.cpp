@@ -132,6 +132,14 @@ Scores score_run(const fs::path& run_dir, const ScoreOptions& o) {
     est_cols.push_back(fmt::format("ice_{}", kDofs[i]));
     load_cols.push_back(fmt::format("ice_{}", kDofs[i]));
   }
+  // The reported standard deviations, where the pipeline writes them.
+  const bool has_sigma =
+      std::find(header.begin(), header.end(), fmt::format("ice_sigma_{}", kDofs[dofs[0]])) !=
+      header.end();
+  if (has_sigma) {
+    for (int i : dofs)
+      est_cols.push_back(fmt::format("ice_sigma_{}", kDofs[i]));
+  }
   const Series est = read_all(est_path, est_cols);
   const Series motion = read_all(run_dir / "truth/motion.csv", motion_cols);
   const Series loads = read_all(run_dir / "truth/loads.csv", load_cols);
@@ -142,6 +150,14 @@ Scores score_run(const fs::path& run_dir, const ScoreOptions& o) {
   Scores s;
   s.scenario = o.scenario;
   s.pipeline = o.pipeline;
+  // The estimate says which pipeline made it ("# iceload estimate --pipeline NAME [--smooth]").
+  {
+    std::ifstream in(est_path);
+    std::string first;
+    std::getline(in, first);
+    const std::string tag = "# iceload estimate --pipeline ";
+    if (first.rfind(tag, 0) == 0) s.pipeline = first.substr(tag.size());
+  }
   s.skip = o.skip;
   const size_t n = est.t.size();
   const double fs_hz = (static_cast<double>(n) - 1.0) / (est.t.back() - est.t.front());
@@ -170,6 +186,26 @@ Scores score_run(const fs::path& run_dir, const ScoreOptions& o) {
           band_score(lowpass_zero_phase(truth, fc, fs_hz), lowpass_zero_phase(e, fc, fs_hz), from);
       b.cutoff_hz = fc;
       d.bands.push_back(b);
+    }
+    if (has_sigma) {
+      const std::vector<double>& sigma = est.columns[motion_cols.size() + dofs.size() + k];
+      const double fc = o.consistency_cutoff_hz;
+      const std::vector<double> t_lp = lowpass_zero_phase(truth, fc, fs_hz);
+      const std::vector<double> e_lp = lowpass_zero_phase(e, fc, fs_hz);
+      ConsistencyScore& c = d.consistency;
+      c.available = true;
+      c.cutoff_hz = fc;
+      double nees = 0.0, inside = 0.0, sum_sigma = 0.0;
+      for (size_t i = from; i < n; ++i) {
+        const double z = (e_lp[i] - t_lp[i]) / sigma[i];
+        nees += z * z;
+        inside += std::abs(z) <= 2.0 ? 1.0 : 0.0;
+        sum_sigma += sigma[i];
+      }
+      const double m = static_cast<double>(n - from);
+      c.nees = nees / m;
+      c.coverage = inside / m;
+      c.mean_sigma = sum_sigma / m;
     }
     s.dofs.push_back(d);
     if (dofs[k] == 0) {
@@ -235,6 +271,12 @@ void write_metrics_json(const Scores& s, const fs::path& file) {
       dj["bands"][fmt::format("{:g}", b.cutoff_hz)] = {
           {"rmse", b.rmse}, {"nrmse", b.nrmse}, {"corr", b.corr}};
     }
+    if (d.consistency.available) {
+      dj["consistency"] = {{"cutoff_hz", d.consistency.cutoff_hz},
+                           {"nees", d.consistency.nees},
+                           {"coverage_2sigma", d.consistency.coverage},
+                           {"mean_sigma", d.consistency.mean_sigma}};
+    }
     j["dofs"][d.dof] = dj;
   }
   const MotionScore& m = s.motion;
@@ -278,6 +320,15 @@ std::string format_scores(const Scores& s) {
       fmt::format_to(o, " | {:>9.1f} {:>8} {:>6.3f} {:>6.3f}", b.rmse / 1e3, "", b.nrmse, b.corr);
     }
     fmt::format_to(o, "\n");
+  }
+  for (const DofScore& d : s.dofs) {
+    const ConsistencyScore& c = d.consistency;
+    if (!c.available) continue;
+    fmt::format_to(o,
+                   "ice_sigma_{}: mean {:.1f} {}, NEES {:.2f} (1 if honest), {:.1f} % within 2σ "
+                   "(both low-passed at {:g} Hz)\n",
+                   d.dof, c.mean_sigma / 1e3, d.dof == "X" || d.dof == "Y" || d.dof == "Z" ? "kN" : "kNm",
+                   c.nees, 100.0 * c.coverage, c.cutoff_hz);
   }
   const MotionScore& m = s.motion;
   fmt::format_to(o,

@@ -25,10 +25,12 @@
 namespace iceload {
 
 struct AidedInsOptions {
-  double accel_noise = 5.0e-4;         // m/s²/√Hz, virtual accelerometer at CO (VRW)
-  double gyro_noise = 1.2e-4;          // rad/s/√Hz, mean gyro (ARW)
-  double accel_bias_walk = 5.0e-5;     // m/s²/√s
-  double gyro_bias_walk = 6.0e-6;      // rad/s/√s
+  // Defaults: four MEMS IMUs of the industrial class (60 µg/√Hz, 40 µg, 0.007 °/s/√Hz, 8 °/h),
+  // averaged (noise / 2), the Gauss–Markov bias instabilities as random walks σ √(2/τ), τ = 100 s.
+  double accel_noise = 3.0e-4;      // m/s²/√Hz, virtual accelerometer at CO (VRW)
+  double gyro_noise = 6.0e-5;       // rad/s/√Hz, mean gyro (ARW)
+  double accel_bias_walk = 3.0e-5;  // m/s²/√s
+  double gyro_bias_walk = 3.0e-6;   // rad/s/√s
   double sigma_gnss_horizontal = 0.5;  // m
   double sigma_gnss_vertical = 1.0;    // m
   double sigma_heading = 0.2 * kDegToRad;  // gyrocompass: twice its 0.1° static accuracy

@@ -17,6 +17,7 @@ namespace iceload::scenarios {
 struct ScoreOptions {
   double skip = 60.0;                                 // s at the start left out (filter start-up)
   std::vector<double> cutoffs_hz = {0.05, 0.2, 1.0};  // zero-phase low-pass cutoffs
+  double consistency_cutoff_hz = 1.0;                 // for the NEES of ice_sigma_*
   ManagedIceParams managed_ice;                       // eq. (46) parameters (paper §5.4)
   std::array<double, 3> thickness = {0.7, 0.9, 1.2};  // m: low, mean, high for eq. (46)
   double beam = 31.2, length = 94.0;                  // m, eq. (46)
@@ -30,10 +31,21 @@ struct BandScore {
   double corr = 0.0;   // Pearson correlation of the low-passed series
 };
 
+// Honesty of the reported uncertainty (pipelines that write ice_sigma_*): the estimate and the
+// truth low-passed at the consistency cutoff, their difference normalised by ice_sigma.
+struct ConsistencyScore {
+  bool available = false;
+  double cutoff_hz = 0.0;
+  double nees = 0.0;        // mean of (error / σ)²: 1 if σ is right, < 1 conservative
+  double coverage = 0.0;    // fraction with |error| ≤ 2σ (0.954 for a Gaussian error)
+  double mean_sigma = 0.0;  // N or N·m
+};
+
 struct DofScore {
   std::string dof;  // X, Y, Z, K, M or N
   double mean_true = 0.0, mean_est = 0.0, mean_rel_error = 0.0;
   std::vector<BandScore> bands;
+  ConsistencyScore consistency;
 };
 
 struct MotionScore {
