@@ -37,6 +37,34 @@ double latitude_of(const VesselParams& v) {
 
 }  // namespace
 
+void AlphaBiasFilter::initialize(const Vec3& omega, double sigma_bias) {
+  omega_ = omega;
+  b_.setZero();
+  for (Eigen::Matrix2d& P : P_)
+    P << 1e-4, 0.0, 0.0, sigma_bias * sigma_bias;
+}
+
+void AlphaBiasFilter::update(double dt, const Vec3& alpha, const Vec3& alpha_var,
+                             const Vec3& omega_gyro, const Vec3& gyro_var) {
+  for (int i = 0; i < 3; ++i) {
+    // Predict: x = (ω, b), Φ = [1 −Δt; 0 1], α's noise into ω, the walk into b.
+    Eigen::Matrix2d& P = P_[static_cast<size_t>(i)];
+    omega_(i) += (alpha(i) - b_(i)) * dt;
+    Eigen::Matrix2d Phi;
+    Phi << 1.0, -dt, 0.0, 1.0;
+    P = Phi * P * Phi.transpose();
+    P(0, 0) += alpha_var(i) * dt * dt;
+    P(1, 1) += q_ * dt;
+    // Update with the gyro: H = [1 0].
+    const double S = P(0, 0) + gyro_var(i);
+    const Vec2 K = P.col(0) / S;
+    const double r = omega_gyro(i) - omega_(i);
+    omega_(i) += K(0) * r;
+    b_(i) += K(1) * r;
+    P -= K * P.row(0);
+  }
+}
+
 std::optional<std::string> NisMonitor::add(double t, double nis) {
   // Exponentially weighted mean over `window` seconds (effective sample count n_eff).
   const double a = started_ ? std::min(1.0, (t - t_last_) / window_) : 1.0;
@@ -49,9 +77,10 @@ std::optional<std::string> NisMonitor::add(double t, double nis) {
   const bool outside = mean_ > 2.0 * dof_;
   if (outside == outside_) return std::nullopt;
   outside_ = outside;
-  return outside ? fmt::format("{} NIS mean {:.2f} over the last {:.0f} s is above 2 × {:.0f}: "
-                               "the filter is overconfident",
-                               name_, mean_, window_, dof_)
+  return outside ? fmt::format(
+                       "{} NIS mean {:.2f} over the last {:.0f} s is above 2 × {:.0f}: "
+                       "the filter is overconfident",
+                       name_, mean_, window_, dof_)
                  : fmt::format("{} NIS mean back below 2 × {:.0f} ({:.2f})", name_, dof_, mean_);
 }
 
@@ -63,6 +92,7 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
       body_(rigid_body_model(vessel)),
       ins_(options.aided.ins, vessel.env.gravity, latitude_of(vessel)),
       load_(options.aided.load_bandwidth, {true, true, false, false, false, true}),
+      alpha_bias_(options.aided.alpha_bias_walk),
       gnss_monitor_("GNSS", 3.0, options.aided.nis_window),
       heading_monitor_("heading", 1.0, options.aided.nis_window) {
   for (size_t k = 0; k < vessel_.imus.size(); ++k) {
@@ -75,8 +105,8 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
 }
 
 AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Vec3& alpha_b,
-                                                      const Vec3& v_b, const Vec3& omega_b,
-                                                      const Vec3& euler) const {
+                                                       const Vec3& v_b, const Vec3& omega_b,
+                                                       const Vec3& euler) const {
   const double u = v_b.x(), v = v_b.y();
   const double psi_dot = (T_euler(euler) * omega_b).z();
   const Vec6 inertia = newton_inertia_load(body_, a_b, alpha_b, v_b, omega_b);
@@ -91,9 +121,9 @@ AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Ve
 // ∂(load)/∂δx by central differences in (a_b, v_b, ω_b), chained with δa_b = [g_b]× δθ − δb_a,
 // δv_b = R̂ᵀ δv_n + [v_b]× δθ and δω_b = −δb_g.
 AidedPipeline::LoadJacobians AidedPipeline::load_jacobians(const Vec3& a_b, const Vec3& alpha_b,
-                                                          const Vec3& v_b, const Vec3& omega_b,
-                                                          const Vec3& euler,
-                                                          const Mat3& R_nb) const {
+                                                           const Vec3& v_b, const Vec3& omega_b,
+                                                           const Vec3& euler,
+                                                           const Mat3& R_nb) const {
   using Mat3x9 = Eigen::Matrix<double, 3, 9>;
   Mat3x9 d_inertia, d_prop, d_hydro;
   const double h[3] = {1e-4, 1e-4, 1e-6};  // m/s², m/s, rad/s
@@ -223,7 +253,7 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
     pending_fix_.reset();
     pending_heading_.reset();
     t_ins_ = epoch.t;
-    omega_prev_ = omega_c;
+    alpha_bias_.initialize(omega_c, 1e-2);
     return false;
   }
   const double dt = epoch.t - t_ins_;
@@ -231,12 +261,11 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   t_ins_ = epoch.t;
   apply_aiding(epoch.t);
 
-  // Angular acceleration, its bias held against the differentiated gyros (their mean over a
-  // long time is exact: the derivative of the gyro noise telescopes).
+  // Angular acceleration, its bias held by the gyros (AlphaBiasFilter).
   const Vec3 omega_b = ins_.omega_b();
-  alpha_bias_ +=
-      (dt / opt_.alpha_bias_time) * ((z.tail<3>() - (omega_b - omega_prev_) / dt) - alpha_bias_);
-  omega_prev_ = omega_b;
+  const Vec3 alpha_var = wls_.covariance(mask).diagonal().tail<3>();
+  const double gyro_var = opt_.sigma_gyro * opt_.sigma_gyro / static_cast<double>(used);
+  alpha_bias_.update(dt, z.tail<3>(), alpha_var, omega_b, Vec3::Constant(gyro_var));
   if (!wind_ || !propulsion_) return false;
 
   // Motion.
@@ -248,7 +277,7 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   out.v_b = R_nb.transpose() * ins_.v_n();
   out.omega_b = omega_b;
   out.a_b = ins_.a_b();
-  out.alpha_b = z.tail<3>() - alpha_bias_;
+  out.alpha_b = z.tail<3>() - alpha_bias_.bias();
   out.roll_pitch_meas =
       Vec2(std::atan2(-f0.y(), -f0.z()), std::atan2(f0.x(), std::hypot(f0.y(), f0.z())));
   out.a_uncompensated = f0;
@@ -355,8 +384,8 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
       Vec6 r = Vec6::Zero(), var = Vec6::Zero();
       for (int j = 0; j < 3; ++j) {
         const int k = kPlanarDofs[j];
-        r(k) = row[c_inertia[j]] - row[c_prop[j]] - row[c_hydro[j]] - row[c_wind[j]] +
-               correction(j);
+        r(k) =
+            row[c_inertia[j]] - row[c_prop[j]] - row[c_hydro[j]] - row[c_wind[j]] + correction(j);
         var(k) = rec.variance(j);
       }
       const double t = row[c_t];
@@ -382,13 +411,13 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
     // Motion, to first order in the smoothed error.
     const Vec3 p_n = vec3_at(row, c_n) + e.segment<3>(AidedIns::kPos);
     const Vec3 v_s = v_b + skew(v_b) * dtheta + R_nb.transpose() * e.segment<3>(AidedIns::kVel);
-    const Vec3 a_s = vec3_at(row, c_ax) + skew(R_nb.transpose() * g_n) * dtheta -
-                     e.segment<3>(AidedIns::kBa);
+    const Vec3 a_s =
+        vec3_at(row, c_ax) + skew(R_nb.transpose() * g_n) * dtheta - e.segment<3>(AidedIns::kBa);
     const Vec3 w_s = vec3_at(row, c_p) - e.segment<3>(AidedIns::kBg);
-    const Mat3 R_s = R_nb * Eigen::AngleAxisd(dtheta.norm(), dtheta.norm() > 0.0
-                                                                 ? Vec3(dtheta.normalized())
-                                                                 : Vec3::UnitX())
-                                .toRotationMatrix();
+    const Mat3 R_s =
+        R_nb * Eigen::AngleAxisd(dtheta.norm(),
+                                 dtheta.norm() > 0.0 ? Vec3(dtheta.normalized()) : Vec3::UnitX())
+                   .toRotationMatrix();
     Vec3 euler = euler_from_R_nb(R_s);
     for (int k = 0; k < 3; ++k) {
       row[c_n + k] = p_n(k);

@@ -65,7 +65,7 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   aid.read("sigma_accel", g.sigma_accel, 1e-9, kBig);
   aid.read("imu_sigma_accel", g.imu_sigma_accel, 1e-9, kBig);
   aid.read("load_bandwidth_hz", g.load_bandwidth, 1e-3, 50.0);
-  aid.read("alpha_bias_time", g.alpha_bias_time, 1.0, 1e6);
+  aid.read("alpha_bias_walk", g.alpha_bias_walk, 0.0, kBig);
   aid.read("imu_return_time", g.imu_return_time, 0.0, 1e6);
   aid.read("nis_window", g.nis_window, 1.0, 1e6);
   AidedInsOptions& n = g.ins;

@@ -177,8 +177,8 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   const auto wall0 = std::chrono::steady_clock::now();
   std::unique_ptr<Pipeline> pipeline = make_pipeline(request.pipeline, vessel, request.options);
   if (request.smooth && !pipeline->can_smooth()) {
-    throw InputError(fmt::format("pipeline '{}' cannot smooth (use --pipeline aided)",
-                                 pipeline->name()));
+    throw InputError(
+        fmt::format("pipeline '{}' cannot smooth (use --pipeline aided)", pipeline->name()));
   }
   if (request.smooth) pipeline->keep_history();
   if (request.on_event) pipeline->set_event_sink(request.on_event);
@@ -236,7 +236,8 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
     };
     std::array<size_t, 6> ice_column{};
     for (int i = 0; i < 6; ++i) {
-      const auto it = std::find(columns.begin(), columns.end(), fmt::format("ice_{}", kDofNames[i]));
+      const auto it =
+          std::find(columns.begin(), columns.end(), fmt::format("ice_{}", kDofNames[i]));
       ice_column[i] = static_cast<size_t>(it - columns.begin());
     }
     ice_sum.setZero();

@@ -61,8 +61,14 @@ ClosedLoopResult run_closed_loop(const Scenario& s, const fs::path& run_dir,
   write_text(run_dir / "vessel.toml", vessel_to_toml(told));
 
   stage("estimate");
-  const EstimateSummary est = estimate_run_directory(run_dir, told, s.pipeline, s.estimator,
-                                                     run_dir / "estimate.csv", cb.progress);
+  EstimateRequest request;
+  request.pipeline = s.pipeline;
+  request.options = s.estimator;
+  request.smooth = s.smooth;
+  request.on_progress = cb.progress;
+  request.on_event = cb.event;
+  const EstimateSummary est =
+      estimate_run_directory(run_dir, told, request, run_dir / "estimate.csv");
   r.estimation = est.stats;
   r.estimate_wall = est.wall;
 

@@ -60,6 +60,10 @@ Scenario parse_scenario_text(std::string_view text, const std::string& source_na
     est.fail("pipeline",
              fmt::format("unknown pipeline '{}' (known: {})", s.pipeline, fmt::join(known, ", ")));
   }
+  est.read("smooth", s.smooth);
+  if (s.smooth && !make_pipeline(s.pipeline, oden_vessel(), {})->can_smooth()) {
+    est.fail("smooth", fmt::format("pipeline '{}' cannot smooth (aided can)", s.pipeline));
+  }
   read_pipeline_options(est, s.estimator);
   est.read("calibration", s.calibration);
   if (s.calibration != "grid" && s.calibration != "closed-form" && s.calibration != "none") {
@@ -99,7 +103,7 @@ Scenario parse_scenario_text(std::string_view text, const std::string& source_na
   s.score.beam = s.sim.vessel.ship.beam;
   s.score.length = s.sim.vessel.ship.length_waterline;
   s.score.scenario = s.name;
-  s.score.pipeline = s.pipeline;
+  s.score.pipeline = s.pipeline + (s.smooth ? " --smooth" : "");
   return s;
 }
 

@@ -133,9 +133,8 @@ Scores score_run(const fs::path& run_dir, const ScoreOptions& o) {
     load_cols.push_back(fmt::format("ice_{}", kDofs[i]));
   }
   // The reported standard deviations, where the pipeline writes them.
-  const bool has_sigma =
-      std::find(header.begin(), header.end(), fmt::format("ice_sigma_{}", kDofs[dofs[0]])) !=
-      header.end();
+  const bool has_sigma = std::find(header.begin(), header.end(),
+                                   fmt::format("ice_sigma_{}", kDofs[dofs[0]])) != header.end();
   if (has_sigma) {
     for (int i : dofs)
       est_cols.push_back(fmt::format("ice_sigma_{}", kDofs[i]));
@@ -327,8 +326,9 @@ std::string format_scores(const Scores& s) {
     fmt::format_to(o,
                    "ice_sigma_{}: mean {:.1f} {}, NEES {:.2f} (1 if honest), {:.1f} % within 2σ "
                    "(both low-passed at {:g} Hz)\n",
-                   d.dof, c.mean_sigma / 1e3, d.dof == "X" || d.dof == "Y" || d.dof == "Z" ? "kN" : "kNm",
-                   c.nees, 100.0 * c.coverage, c.cutoff_hz);
+                   d.dof, c.mean_sigma / 1e3,
+                   d.dof == "X" || d.dof == "Y" || d.dof == "Z" ? "kN" : "kNm", c.nees,
+                   100.0 * c.coverage, c.cutoff_hz);
   }
   const MotionScore& m = s.motion;
   fmt::format_to(o,

@@ -22,6 +22,8 @@ struct RunArgs {
   bool quiet = false;
   bool no_report = false;
   bool animate = false;
+  std::string pipeline;
+  bool smooth = false;
 };
 
 void run(const RunArgs& a) {
@@ -29,6 +31,15 @@ void run(const RunArgs& a) {
   scenarios::Scenario s = scenarios::parse_scenario(file);
   if (a.seed >= 0) s.sim.run.seed = static_cast<uint64_t>(a.seed);
   if (a.duration > 0.0) s.sim.run.duration = a.duration;
+  if (!a.pipeline.empty()) {
+    make_pipeline(a.pipeline, s.told, s.estimator);  // an unknown name or unusable layout: error
+    s.pipeline = a.pipeline;
+  }
+  if (a.smooth) s.smooth = true;
+  if (s.smooth && !make_pipeline(s.pipeline, s.told, s.estimator)->can_smooth()) {
+    throw InputError(fmt::format("--smooth: pipeline '{}' cannot smooth (aided can)", s.pipeline));
+  }
+  s.score.pipeline = s.pipeline + (s.smooth ? " --smooth" : "");
   const std::filesystem::path dir =
       a.out.empty() ? std::filesystem::path("runs") / s.name : std::filesystem::path(a.out);
   std::filesystem::create_directories(dir);
@@ -43,6 +54,12 @@ void run(const RunArgs& a) {
   };
   cb.progress = [&](double f) {
     if (bar) bar->update(f);
+  };
+  long events = 0;
+  cb.event = [&](double t, const std::string& message) {
+    if (a.quiet || ++events > 100) return;
+    if (bar) bar->clear();
+    fmt::print(stderr, "t = {:.2f} s: {}\n", t, message);
   };
   const scenarios::ClosedLoopResult r = scenarios::run_closed_loop(s, dir, cb);
   bar.reset();
@@ -90,6 +107,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", a->quiet, "No progress and no summary");
   cmd->add_flag("--no-report", a->no_report, "Skip the HTML report");
   cmd->add_flag("--animate", a->animate, "Also render an animation into the report");
+  cmd->add_option("--pipeline", a->pipeline, "Override [estimator] pipeline");
+  cmd->add_flag("--smooth", a->smooth, "Override [estimator] smooth: RTS-smoothed estimate");
   cmd->callback([a] { run(*a); });
 }
 

@@ -1,9 +1,11 @@
-// Closed-loop accuracy of the paper pipeline on the short scenarios of scenarios/library:
-// simulate → calibrate → estimate → score. Each threshold is the value measured when the test was
-// written (given beside it) with a margin, so that a change that makes the estimate worse fails
-// and an improvement shows up as a new measurement. Deterministic: fixed seeds.
+// Closed-loop accuracy of the paper pipeline (and of the aided one) on the short scenarios of
+// scenarios/library: simulate → calibrate → estimate → score. Each threshold is the value measured
+// when the test was written (given beside it) with a margin, so that a change that makes the
+// estimate worse fails and an improvement shows up as a new measurement. Deterministic: fixed
+// seeds.
 #include <gtest/gtest.h>
 
+#include "iceload/estimator/run_log.hpp"
 #include "iceload/scenarios/closed_loop.hpp"
 #include "support/cli.hpp"
 
@@ -40,23 +42,49 @@ const BandScore& band(const DofScore& d, double hz) {
   throw std::runtime_error("no band");
 }
 
+// The aided pipeline (causal, or smoothed) on a run directory the closed loop has made.
+Scores rescore_with_aided(const fs::path& dir, const std::string& scenario, bool smooth) {
+  const Scenario s =
+      parse_scenario(fs::path(ICELOAD_SOURCE_DIR) / "scenarios/library" / (scenario + ".toml"));
+  EstimateRequest request;
+  request.pipeline = "aided";
+  request.options = s.estimator;
+  request.smooth = smooth;
+  estimate_run_directory(dir, parse_vessel_toml(dir / "vessel.toml"), request,
+                         dir / "estimate.csv");
+  ScoreOptions o = s.score;
+  o.scenario = scenario;
+  const Scores scores = score_run(dir, o);
+  std::printf("%s", format_scores(scores).c_str());
+  return scores;
+}
+
 TEST(ClosedLoop, OpenWaterCalmFalseAlarm) {
   // No ice: every estimated ice load is error. Measured: X 2.4 kN, Y 12.0 kN, N 178 kN m (the
   // IMU misalignment stays uncalibrated here, see the scenario). Bound: 10 kN in surge is 1.3 %
   // of the ice case's mean surge load (746 kN in oden_miz_short).
-  const Scores s = run_library("open_water_calm_short");
+  fs::path dir;
+  const Scores s = run_library("open_water_calm_short", &dir);
   EXPECT_LT(std::abs(dof(s, "X").mean_est), 10e3);
   EXPECT_LT(std::abs(dof(s, "Y").mean_est), 40e3);
   EXPECT_LT(std::abs(dof(s, "N").mean_est), 600e3);
   EXPECT_LT(s.motion.heading_deg_rmse, 0.05);  // measured 0.015°
   EXPECT_LT(s.motion.velocity_rmse, 0.15);     // measured 0.042 m/s
+  // The aided pipeline: the target is ≤ 2 % of the ice case's mean (15 kN of 746 kN).
+  // Measured: X 11.4 kN causal (the INS still settling in the 60–120 s scored), 1.1 kN smoothed.
+  const Scores a = rescore_with_aided(dir, "open_water_calm_short", false);
+  const Scores sm = rescore_with_aided(dir, "open_water_calm_short", true);
+  EXPECT_LT(std::abs(dof(a, "X").mean_est), 15e3);
+  EXPECT_LT(std::abs(dof(sm, "X").mean_est), 15e3);
+  fs::remove_all(dir);
 }
 
 TEST(ClosedLoop, OdenMarginalIceZoneShort) {
   // The paper's case, 300 s with a deceleration at 150–190 s. Measured: mean surge −886.6 kN
   // against −746.2 kN true (−18.8 %), 0.2 Hz correlation 0.28, pitch RMSE 0.278° (max 0.689°,
   // in the deceleration: eq. (17) takes the deceleration for pitch, paper-notes.md).
-  const Scores s = run_library("oden_miz_short");
+  fs::path dir;
+  const Scores s = run_library("oden_miz_short", &dir);
   const DofScore& x = dof(s, "X");
   EXPECT_LT(x.mean_true, -400e3);  // there is ice resistance
   EXPECT_LT(std::abs(x.mean_rel_error), 0.30);
@@ -64,6 +92,23 @@ TEST(ClosedLoop, OdenMarginalIceZoneShort) {
   EXPECT_LT(s.motion.pitch_deg_rmse, 0.45);
   EXPECT_LT(s.motion.heading_deg_rmse, 0.05);   // measured 0.014°
   EXPECT_GT(band(dof(s, "Y"), 1.0).corr, 0.6);  // measured 0.84
+
+  // The aided pipeline on the same log. Measured, causal / smoothed: mean surge −2.4 % / −0.8 %;
+  // 0.2 Hz surge NRMSE 0.335 / 0.160 (paper 2.77), correlation X 0.961 / 0.989, Y 0.915 /
+  // 0.981, N 0.729 / 0.965; pitch max 0.239° (the 0.2° mean trim the level-ship calibration
+  // folds into the installation angles; paper 0.689°); causal NEES of ice_sigma_X 1.45.
+  const Scores a = rescore_with_aided(dir, "oden_miz_short", false);
+  const Scores sm = rescore_with_aided(dir, "oden_miz_short", true);
+  fs::remove_all(dir);
+  EXPECT_LT(std::abs(dof(a, "X").mean_rel_error), 0.04);
+  EXPECT_LT(std::abs(dof(sm, "X").mean_rel_error), 0.02);             // the target
+  EXPECT_LT(band(dof(a, "X"), 0.2).nrmse, band(x, 0.2).nrmse / 3.0);  // the issue's ≥ 3×
+  EXPECT_GT(band(dof(a, "X"), 0.2).corr, 0.93);
+  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.97);
+  EXPECT_GT(band(dof(sm, "Y"), 0.2).corr, 0.95);
+  EXPECT_GT(band(dof(sm, "N"), 0.2).corr, 0.93);
+  EXPECT_LT(a.motion.pitch_deg_max, 0.35);  // no deceleration tilt
+  EXPECT_NEAR(dof(a, "X").consistency.nees, 1.0, 1.0);
 }
 
 TEST(ClosedLoop, DensePackShort) {

@@ -27,16 +27,16 @@ namespace iceload {
 struct AidedInsOptions {
   // Defaults: four MEMS IMUs of the industrial class (60 µg/√Hz, 40 µg, 0.007 °/s/√Hz, 8 °/h),
   // averaged (noise / 2), the Gauss–Markov bias instabilities as random walks σ √(2/τ), τ = 100 s.
-  double accel_noise = 3.0e-4;      // m/s²/√Hz, virtual accelerometer at CO (VRW)
-  double gyro_noise = 6.0e-5;       // rad/s/√Hz, mean gyro (ARW)
-  double accel_bias_walk = 3.0e-5;  // m/s²/√s
-  double gyro_bias_walk = 3.0e-6;   // rad/s/√s
-  double sigma_gnss_horizontal = 0.5;  // m
-  double sigma_gnss_vertical = 1.0;    // m
+  double accel_noise = 3.0e-4;             // m/s²/√Hz, virtual accelerometer at CO (VRW)
+  double gyro_noise = 6.0e-5;              // rad/s/√Hz, mean gyro (ARW)
+  double accel_bias_walk = 3.0e-5;         // m/s²/√s
+  double gyro_bias_walk = 3.0e-6;          // rad/s/√s
+  double sigma_gnss_horizontal = 0.5;      // m
+  double sigma_gnss_vertical = 1.0;        // m
   double sigma_heading = 0.2 * kDegToRad;  // gyrocompass: twice its 0.1° static accuracy
-  double covariance_interval = 0.1;  // s
-  bool earth_rotation = false;       // gyros see Earth's rate (real logs; the simulator's
-                                     // world does not rotate)
+  double covariance_interval = 0.1;        // s
+  bool earth_rotation = false;             // gyros see Earth's rate (real logs; the simulator's
+                                           // world does not rotate)
   double init_sigma_roll_pitch = 2.0 * kDegToRad;
   double init_sigma_heading = 1.0 * kDegToRad;
   double init_sigma_velocity = 0.5;      // m/s

@@ -22,6 +22,25 @@
 
 namespace iceload {
 
+// The bias of the WLS angular acceleration (IMU misalignment and accelerometer biases seen
+// through the lever arms), per axis a two-state Kalman filter: ω_{k+1} = ω_k + (α_k − b) Δt,
+// b a random walk, measured by the bias-corrected mean gyro. The integral of α must follow the
+// gyros, so a constant b shows within seconds.
+class AlphaBiasFilter {
+ public:
+  explicit AlphaBiasFilter(double bias_walk) : q_(bias_walk * bias_walk) {}
+  void initialize(const Vec3& omega, double sigma_bias);
+  // One epoch: α from the WLS (variance per axis), the gyro rate (variance per axis).
+  void update(double dt, const Vec3& alpha, const Vec3& alpha_var, const Vec3& omega_gyro,
+              const Vec3& gyro_var);
+  const Vec3& bias() const { return b_; }
+
+ private:
+  double q_;
+  Vec3 omega_ = Vec3::Zero(), b_ = Vec3::Zero();
+  std::array<Eigen::Matrix2d, 3> P_{};
+};
+
 // A windowed mean of a filter's NIS against its χ² expectation (k dof). Only the side that
 // matters for trusting the reported uncertainty is flagged: a mean above 2k (the filter is
 // overconfident: innovations larger than it predicts). A mean well below k (conservative noise
@@ -81,8 +100,8 @@ class AidedPipeline final : public Pipeline {
   };
   // What the smoother needs of each estimate row.
   struct RowRecord {
-    long node = 0;          // INS node (and Jacobians) the row belongs to
-    Vec3 variance;          // white variance of the residual (X, Y, N)
+    long node = 0;  // INS node (and Jacobians) the row belongs to
+    Vec3 variance;  // white variance of the residual (X, Y, N)
   };
 
   uint32_t select_imus(const ImuEpoch& epoch);
@@ -114,7 +133,7 @@ class AidedPipeline final : public Pipeline {
   std::optional<std::pair<double, Vec3>> last_fix_, pending_fix_;  // time, antenna NED
   std::optional<std::pair<double, Vec3>> init_fix_;
   // Angular-acceleration bias of the WLS solution against the differentiated gyros.
-  Vec3 alpha_bias_ = Vec3::Zero(), omega_prev_ = Vec3::Zero();
+  AlphaBiasFilter alpha_bias_;
   double nis_gnss_ = std::nan(""), nis_heading_ = std::nan("");
   NisMonitor gnss_monitor_, heading_monitor_;
   // Uncertainty from the INS, refreshed at each covariance node.

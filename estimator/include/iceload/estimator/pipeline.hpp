@@ -71,7 +71,7 @@ struct AidedOptions {
   std::vector<double> imu_sigma_accel;  // per IMU, overrides sigma_accel (empty: all equal)
   double sigma_gyro = 1.2e-3;           // rad/s per sample, one IMU's gyro
   double load_bandwidth = 2.0;          // Hz, cut-off of the causal ice-load filter
-  double alpha_bias_time = 300.0;       // s, averaging time of the angular-acceleration bias
+  double alpha_bias_walk = 1.0e-7;      // rad/s²/√s, random walk of the WLS α bias
   double imu_return_time = 1.0;         // s of valid data before a dropped IMU is taken back
   double nis_window = 60.0;             // s, averaging window of the NIS monitor
 };

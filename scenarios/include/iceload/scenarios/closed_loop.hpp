@@ -28,6 +28,7 @@ struct ClosedLoopResult {
 struct ClosedLoopCallbacks {
   std::function<void(const std::string&)> stage;
   std::function<void(double)> progress;
+  std::function<void(double t, const std::string&)> event;  // the pipeline's events
 };
 
 // Runs the scenario into `run_dir` (created; files of a previous run there are replaced).

@@ -19,6 +19,7 @@ struct Scenario {
   std::string description;
   sim::SimOptions sim;  // the truth: simulation, ship, sensors
   std::string pipeline = "paper";
+  bool smooth = false;          // RTS smoothing over the whole log (pipelines that can: aided)
   PipelineOptions estimator;    // filter tuning
   VesselParams told;            // what the estimator is told (the truth + [estimator.vessel])
   bool model_mismatch = false;  // [estimator.vessel] changed anything
