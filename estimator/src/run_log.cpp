@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "iceload/estimator/error.hpp"
 
@@ -18,6 +20,49 @@ const std::vector<std::string> kWindColumns = {"t", "speed", "angle"};
 const std::vector<std::string> kPropColumns = {"t",       "rpm_port",    "rpm_stbd",   "pd_port",
                                                "pd_stbd", "rudder_port", "rudder_stbd"};
 constexpr std::array<const char*, 6> kDofNames = {"X", "Y", "Z", "K", "M", "N"};
+
+// Rows of doubles in a temporary binary file, removed on destruction: the causal pass of a
+// smoothed estimate, read back (as often as the smoother needs) without parsing text.
+class RowSpool {
+ public:
+  RowSpool(std::filesystem::path path, size_t columns) : path_(std::move(path)), n_(columns) {
+    out_ = std::fopen(path_.string().c_str(), "wb");
+    if (!out_) throw InputError(fmt::format("{}: cannot write", path_.string()));
+  }
+  ~RowSpool() {
+    if (out_) std::fclose(out_);
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  RowSpool(const RowSpool&) = delete;
+  RowSpool& operator=(const RowSpool&) = delete;
+
+  void write(const std::vector<double>& row) {
+    if (std::fwrite(row.data(), sizeof(double), n_, out_) != n_)
+      throw InputError(fmt::format("{}: write failed (disk full?)", path_.string()));
+  }
+  void close() {
+    if (out_ && std::fclose(out_) != 0)
+      throw InputError(fmt::format("{}: write failed", path_.string()));
+    out_ = nullptr;
+  }
+  Pipeline::CsvRowReader reader() const {
+    std::shared_ptr<std::FILE> in(std::fopen(path_.string().c_str(), "rb"), [](std::FILE* f) {
+      if (f) std::fclose(f);
+    });
+    if (!in) throw InputError(fmt::format("{}: cannot read", path_.string()));
+    const size_t n = n_;
+    return [in, n](std::vector<double>& row) {
+      row.resize(n);
+      return std::fread(row.data(), sizeof(double), n, in.get()) == n;
+    };
+  }
+
+ private:
+  std::filesystem::path path_;
+  size_t n_;
+  std::FILE* out_ = nullptr;
+};
 }  // namespace
 
 struct RunLog::Streams {
@@ -193,17 +238,25 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   const std::vector<std::string> columns = estimate_columns(layout);
   const std::string comment = fmt::format("iceload estimate --pipeline {}{}", pipeline->name(),
                                           request.smooth ? " --smooth" : "");
-  // The causal pass writes the output, or (smoothing) a temporary that the RTS pass rewrites.
-  const std::filesystem::path causal_path =
-      request.smooth ? std::filesystem::path(out.string() + ".causal") : out;
-  CsvWriter writer(causal_path, columns, comment);
+  // The causal pass writes the output, or (smoothing) a binary spool that the RTS pass rewrites.
+  std::optional<CsvWriter> writer;
+  std::optional<RowSpool> spool;
+  if (request.smooth) {
+    spool.emplace(out.string() + ".causal", columns.size());
+  } else {
+    writer.emplace(out, columns, comment);
+  }
   std::vector<double> row;
   Vec6 ice_sum = Vec6::Zero();
   summary.stats = log.play(
       *pipeline,
       [&](const Estimate& e) {
         estimate_row(e, layout, row);
-        writer.row(row);
+        if (spool) {
+          spool->write(row);
+        } else {
+          writer->row(row);
+        }
         for (int i = 0; i < 6; ++i) {
           if (summary.dofs[i]) ice_sum(i) += e.ice(i);
         }
@@ -216,24 +269,12 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
         "propulsion samples): the pipeline needs a heading, two GNSS fixes, wind and propulsion",
         run_dir.string(), st.imu_epochs, st.gnss_fixes, st.headings, st.winds, st.propulsions));
   }
-  writer.commit();
-  if (request.smooth) {
+  if (writer) writer->commit();
+  if (spool) {
     // The pipeline's smoothing pass rewrites the causal rows into the output.
-    struct RemoveOnExit {
-      std::filesystem::path p;
-      ~RemoveOnExit() { std::filesystem::remove(p); }
-    } remove_causal{causal_path};
+    spool->close();
     CsvWriter final_writer(out, columns, comment);
-    auto open_causal = [&]() -> Pipeline::CsvRowReader {
-      CsvOptions csv;
-      csv.allow_nan = true;  // NIS columns are NaN before the first update
-      auto reader = std::make_shared<CsvReader>(causal_path, columns, csv);
-      return [reader](std::vector<double>& values) {
-        if (!reader->next()) return false;
-        values.assign(reader->values().begin(), reader->values().end());
-        return true;
-      };
-    };
+    auto open_causal = [&]() { return spool->reader(); };
     std::array<size_t, 6> ice_column{};
     for (int i = 0; i < 6; ++i) {
       const auto it =

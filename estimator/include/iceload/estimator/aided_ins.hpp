@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <deque>
 #include <vector>
 
 #include "iceload/estimator/geometry.hpp"
@@ -69,7 +70,7 @@ class AidedIns {
 
   // Keep every node (≈ 5.5 kB each, one per covariance interval or update time) for smooth().
   void keep_history(bool keep) { keep_history_ = keep; }
-  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::deque<Node>& nodes() const { return nodes_; }
   // Number of nodes so far (counted whether or not they are kept).
   long node_count() const { return node_count_; }
   // The RTS pass (Rauch–Tung–Striebel in error-state form): for every kept node the smoothed
@@ -120,7 +121,7 @@ class AidedIns {
   double t_ = 0.0;
   bool keep_history_ = false;
   long node_count_ = 0;
-  std::vector<Node> nodes_;
+  std::deque<Node> nodes_;  // a deque: no doubling of a large history
   void add_node(const Cov& Phi);
   Vec3 omega_b_ = Vec3::Zero(), a_b_ = Vec3::Zero();
   // Averages over the pending covariance interval.

@@ -12,6 +12,7 @@
 // model the vessel description does not carry; docs/accuracy.md).
 #pragma once
 
+#include <deque>
 #include <optional>
 
 #include "iceload/estimator/bseries.hpp"
@@ -142,7 +143,7 @@ class AidedPipeline final : public Pipeline {
   Vec3 slow_variance_ = Vec3::Zero();
   // History for the smoother.
   bool keep_history_ = false;
-  std::vector<LoadJacobians> node_jacobians_;  // by INS node
+  std::deque<LoadJacobians> node_jacobians_;  // by INS node
   std::vector<RowRecord> rows_;
 };
 

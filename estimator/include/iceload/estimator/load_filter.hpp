@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <vector>
 
 #include "iceload/estimator/geometry.hpp"
@@ -56,8 +57,8 @@ class LoadFilter {
   bool keep_history_ = false, initialized_ = false;
   long epochs_ = 0;
   std::array<DofState, 6> s_;
-  std::vector<double> dt_history_;
-  std::vector<Record> history_;  // epoch-major, estimated DoFs only
+  std::deque<double> dt_history_;
+  std::deque<Record> history_;  // epoch-major, estimated DoFs only
 };
 
 }  // namespace iceload
