@@ -64,6 +64,7 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   AidedOptions& g = o.aided;
   aid.read("sigma_accel", g.sigma_accel, 1e-9, kBig);
   aid.read("imu_sigma_accel", g.imu_sigma_accel, 1e-9, kBig);
+  aid.read("sigma_gyro", g.sigma_gyro, 1e-12, kBig);
   aid.read("load_bandwidth_hz", g.load_bandwidth, 1e-3, 50.0);
   aid.read("alpha_bias_walk", g.alpha_bias_walk, 0.0, kBig);
   aid.read("imu_return_time", g.imu_return_time, 0.0, 1e6);
