@@ -497,6 +497,32 @@ TEST(AidedOptions, BadKeysAndValuesAreRefused) {
   expect_refused("[aided]\nload_bandwidht_hz = 2\n", "aided.load_bandwidht_hz");
   expect_refused("[aided]\nload_bandwidth_hz = -1\n", "aided.load_bandwidth_hz");
   expect_refused("[aided]\nimu_sigma_accel = [0.01, \"x\"]\n", "aided.imu_sigma_accel");
+  // Every key of the README's [aided] table is read.
+  std::ofstream(dir / "o.toml")
+      << "[aided]\nsigma_accel = 1e-3\nimu_sigma_accel = [1e-3, 2e-3, 3e-3, 4e-3]\n"
+         "sigma_gyro = 2e-4\naccel_noise = 1e-4\ngyro_noise = 2e-5\n"
+         "accel_bias_walk = 1e-6\ngyro_bias_walk = 1e-7\n"
+         "alpha_bias_walk = 1e-8\nsigma_gnss_horizontal = 0.02\n"
+         "sigma_gnss_vertical = 0.04\nsigma_heading_deg = 0.1\n"
+         "covariance_interval = 0.05\nearth_rotation = true\n"
+         "load_bandwidth_hz = 1.5\nimu_return_time = 2\nnis_window = 30\n";
+  const PipelineOptions all = parse_pipeline_options(dir / "o.toml");
+  EXPECT_EQ(all.aided.sigma_accel, 1e-3);
+  EXPECT_EQ(all.aided.imu_sigma_accel.size(), 4u);
+  EXPECT_EQ(all.aided.sigma_gyro, 2e-4);
+  EXPECT_EQ(all.aided.ins.accel_noise, 1e-4);
+  EXPECT_EQ(all.aided.ins.gyro_noise, 2e-5);
+  EXPECT_EQ(all.aided.ins.accel_bias_walk, 1e-6);
+  EXPECT_EQ(all.aided.ins.gyro_bias_walk, 1e-7);
+  EXPECT_EQ(all.aided.alpha_bias_walk, 1e-8);
+  EXPECT_EQ(all.aided.ins.sigma_gnss_horizontal, 0.02);
+  EXPECT_EQ(all.aided.ins.sigma_gnss_vertical, 0.04);
+  EXPECT_NEAR(all.aided.ins.sigma_heading, 0.1 * kDegToRad, 1e-15);
+  EXPECT_EQ(all.aided.ins.covariance_interval, 0.05);
+  EXPECT_TRUE(all.aided.ins.earth_rotation);
+  EXPECT_EQ(all.aided.load_bandwidth, 1.5);
+  EXPECT_EQ(all.aided.imu_return_time, 2.0);
+  EXPECT_EQ(all.aided.nis_window, 30.0);
   std::ofstream(dir / "o.toml") << "[aided]\nimu_sigma_accel = [0.01, 0.01]\n";
   const PipelineOptions o = parse_pipeline_options(dir / "o.toml");
   EXPECT_THROW(make_pipeline("aided", oden_vessel(), o), InputError);  // 2 values for 4 IMUs
