@@ -1,5 +1,6 @@
 #include "iceload/simulator/world.hpp"
 
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 #include <btBulletDynamicsCommon.h>
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -83,6 +85,132 @@ class ContactIslandManager : public btSimulationIslandManager {
   }
 };
 
+// A floe as the separating-axis pre-test sees it: a prism, its outline in the body's x-y plane
+// (counter-clockwise) extruded over ±half_h in z. Per edge k (v_k → v_k+1): the outward unit
+// normal and the interval [lo, hi] of the outline along it.
+struct FloePrism {
+  std::vector<Vec2> v;
+  std::vector<Vec2> n;
+  std::vector<double> lo, hi;
+  double half_h = 0.0;
+};
+
+constexpr int kFloeShapeTag = 0x1ce;  // btCollisionShape::getUserIndex() of the floe prisms
+
+const FloePrism* prism_of(const btCollisionObjectWrapper* w) {
+  const btCollisionShape* s = w->getCollisionShape();
+  return s->getUserIndex() == kFloeShapeTag ? static_cast<const FloePrism*>(s->getUserPointer())
+                                            : nullptr;
+}
+
+// Interval of prism P (pose T) along the world direction w, relative to w · origin.
+inline void prism_interval(const FloePrism& P, const btMatrix3x3& R, const btVector3& w, double& lo,
+                           double& hi) {
+  const btVector3 a = w * R;  // Rᵀ w: w in the axes of P
+  double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+  for (const Vec2& v : P.v) {
+    const double d = a.x() * v.x() + a.y() * v.y();
+    mn = std::min(mn, d);
+    mx = std::max(mx, d);
+  }
+  const double z = std::abs(a.z()) * P.half_h;
+  lo = mn - z;
+  hi = mx + z;
+}
+
+// Whether the edge normals of the two outlines hold an axis along which the prisms are more than
+// `gap` apart (a proof that they are: a separating axis). `hint` is the axis found last time
+// (edges of A, then edges of B), tried first.
+bool prisms_apart(const FloePrism& A, const btTransform& TA, const FloePrism& B,
+                  const btTransform& TB, double gap, int& hint) {
+  const int na = static_cast<int>(A.n.size()), nb = static_cast<int>(B.n.size());
+  const btVector3 d = TB.getOrigin() - TA.getOrigin();
+  auto test = [&](int k) {
+    const bool own_a = k < na;
+    const FloePrism& O = own_a ? A : B;  // the prism whose edge gives the axis
+    const FloePrism& X = own_a ? B : A;
+    const btTransform& TO = own_a ? TA : TB;
+    const btTransform& TX = own_a ? TB : TA;
+    const int e = own_a ? k : k - na;
+    const btVector3 w = TO.getBasis() * btVector3(O.n[e].x(), O.n[e].y(), 0.0);
+    double lo = 0.0, hi = 0.0;
+    prism_interval(X, TX.getBasis(), w, lo, hi);
+    const double off = (own_a ? 1.0 : -1.0) * w.dot(d);  // X's origin relative to O's along w
+    // O spans [O.lo, O.hi] (z adds nothing: w lies in O's x-y plane), X spans [off+lo, off+hi].
+    return off + lo - O.hi[e] > gap || O.lo[e] - (off + hi) > gap;
+  };
+  if (hint < na + nb && test(hint)) return true;
+  for (int k = 0; k < na + nb; ++k) {
+    if (k != hint && test(k)) {
+      hint = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Floe–floe pairs: Bullet's GJK (btConvexConvexAlgorithm, unchanged, it owns the manifold) behind
+// an exact pre-test. When the pair's manifold is empty and a separating axis shows the prisms
+// further apart than the margins plus the manifold's contact-breaking threshold, GJK could only
+// find that no point is to be added, so it is not run: the result is the same, bit for bit.
+class FloePairAlgorithm : public btActivatingCollisionAlgorithm {
+ public:
+  FloePairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
+                    const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                    const btConvexConvexAlgorithm::CreateFunc& f)
+      : btActivatingCollisionAlgorithm(ci, w0, w1),
+        inner_(nullptr, ci, w0, w1, f.m_pdSolver, f.m_numPerturbationIterations,
+               f.m_minimumPointsPerturbationThreshold) {}
+
+  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                        const btDispatcherInfo& info, btManifoldResult* out) override {
+    const btPersistentManifold* m = inner_.getManifold();
+    if (m != nullptr && m->getNumContacts() == 0) {
+      const FloePrism* a = prism_of(w0);
+      const FloePrism* b = prism_of(w1);
+      // GJK adds a point when the margin-inflated distance is at most the breaking threshold;
+      // 1e-4 m of slack covers its round-off (its distance is an upper bound on the true one).
+      const double gap = w0->getCollisionShape()->getMargin() +
+                         w1->getCollisionShape()->getMargin() + m->getContactBreakingThreshold() +
+                         1e-4;
+      if (prisms_apart(*a, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_)) {
+        return;
+      }
+    }
+    inner_.processCollision(w0, w1, info, out);
+  }
+  btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
+                                 const btDispatcherInfo& info, btManifoldResult* out) override {
+    return inner_.calculateTimeOfImpact(b0, b1, info, out);
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    inner_.getAllContactManifolds(manifolds);
+  }
+
+ private:
+  btConvexConvexAlgorithm inner_;
+  int hint_ = 0;
+};
+
+// Convex-hull pairs: floe–floe pairs get the pre-test, every other pair (the hull's pieces) the
+// default algorithm.
+struct FloePairCreateFunc : public btCollisionAlgorithmCreateFunc {
+  explicit FloePairCreateFunc(btCollisionAlgorithmCreateFunc* def)
+      : fallback(static_cast<btConvexConvexAlgorithm::CreateFunc*>(def)) {}
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                 const btCollisionObjectWrapper* w0,
+                                                 const btCollisionObjectWrapper* w1) override {
+    if (ci.m_manifold == nullptr && prism_of(w0) != nullptr && prism_of(w1) != nullptr) {
+      // Larger than the dispatcher's pool blocks: freeCollisionAlgorithm frees it with
+      // btAlignedFree (not a pool pointer).
+      void* mem = btAlignedAlloc(sizeof(FloePairAlgorithm), 16);
+      return new (mem) FloePairAlgorithm(ci, w0, w1, *fallback);
+    }
+    return fallback->CreateCollisionAlgorithm(ci, w0, w1);
+  }
+  btConvexConvexAlgorithm::CreateFunc* fallback;
+};
+
 // Bullet's world with the substep exposed: we integrate the hull ourselves and step Bullet once
 // per substep with our own forces (world gravity is zero; gravity and buoyancy are applied).
 class IceDynamicsWorld : public btDiscreteDynamicsWorld {
@@ -120,6 +248,7 @@ double wrap_deg360(double deg) {
 }
 
 struct Floe {
+  std::unique_ptr<FloePrism> prism;  // the shape's user pointer
   std::unique_ptr<btConvexHullShape> shape;
   std::unique_ptr<btRigidBody> body;
   FloeBody props;
@@ -159,6 +288,7 @@ struct World::Impl {
   // Bullet.
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<FloePairCreateFunc> floe_pair_func;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<IceDynamicsWorld> bworld;
@@ -291,6 +421,10 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
   // Bullet world, NED: gravity is ours.
   config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
+  floe_pair_func = std::make_unique<FloePairCreateFunc>(config->getCollisionAlgorithmCreateFunc(
+      CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE));
+  dispatcher->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
+                                          floe_pair_func.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   bworld = std::make_unique<IceDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
@@ -685,6 +819,24 @@ void World::Impl::spawn(const FloeSpec& f, const Vec3& v_n, bool awake, double d
   }
   fl.shape->recalcLocalAabb();
   fl.shape->setMargin(opt.solver.margin);
+  fl.prism = std::make_unique<FloePrism>();
+  FloePrism& P = *fl.prism;
+  P.v = fl.polygon_f;
+  P.half_h = 0.5 * h;
+  for (size_t e = 0; e < P.v.size(); ++e) {
+    const Vec2 d = P.v[(e + 1) % P.v.size()] - P.v[e];
+    const Vec2 n = Vec2(d.y(), -d.x()).normalized();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Vec2& v : P.v) {
+      lo = std::min(lo, n.dot(v));
+      hi = std::max(hi, n.dot(v));
+    }
+    P.n.push_back(n);
+    P.lo.push_back(lo);
+    P.hi.push_back(hi);
+  }
+  fl.shape->setUserIndex(kFloeShapeTag);
+  fl.shape->setUserPointer(fl.prism.get());
   if (opt.solver.polyhedral_floes) fl.shape->initializePolyhedralFeatures();
   btRigidBody::btRigidBodyConstructionInfo ci(fl.props.mass, nullptr, fl.shape.get(),
                                               bt(fl.props.inertia));
