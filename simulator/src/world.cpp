@@ -270,6 +270,8 @@ struct FloePairCreateFunc : public btCollisionAlgorithmCreateFunc {
 // Bullet's world with the substep exposed: we integrate the hull ourselves and step Bullet once
 // per substep with our own forces (world gravity is zero; gravity and buoyancy are applied).
 class IceDynamicsWorld : public btDiscreteDynamicsWorld {
+  static constexpr int kBoxSettled = 0xa5b;  // user index 2: the box of a sleeping object is final
+
  public:
   IceDynamicsWorld(btDispatcher* d, btBroadphaseInterface* b, btConstraintSolver* s,
                    btCollisionConfiguration* c)
@@ -279,6 +281,24 @@ class IceDynamicsWorld : public btDiscreteDynamicsWorld {
     btAlignedFree(m_islandManager);
     void* mem = btAlignedAlloc(sizeof(ContactIslandManager), 16);
     m_islandManager = new (mem) ContactIslandManager();
+  }
+  // Bullet recomputes every object's box each step (m_forceUpdateAllAabbs) and hands it to the
+  // broadphase. A sleeping floe neither moves nor has a velocity (Bullet zeroes it at the end of
+  // the step in which the floe fell asleep), so from its second step asleep on the box comes out
+  // the same every time: it is computed once then and handed over again as stored. The broadphase
+  // still sees every object every step, as before, so its bookkeeping (and the result) is
+  // unchanged, bit for bit.
+  void updateAabbs() override {
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btCollisionObject* o = m_collisionObjects[i];
+      if (o->isActive() || o->getUserIndex2() != kBoxSettled) {
+        updateSingleAabb(o);
+        o->setUserIndex2(o->isActive() ? 0 : kBoxSettled);
+      } else {
+        btBroadphaseProxy* p = o->getBroadphaseHandle();
+        m_broadphasePairCache->setAabb(p, p->m_aabbMin, p->m_aabbMax, m_dispatcher1);
+      }
+    }
   }
   void single_step(btScalar dt) {
     internalSingleStepSimulation(dt);
