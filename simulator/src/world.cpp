@@ -300,6 +300,21 @@ class IceDynamicsWorld : public btDiscreteDynamicsWorld {
       }
     }
   }
+  // Bullet's, with two no-ops left out: the damping of a body without damping (the velocity
+  // times pow(1, dt) = 1; no floe has damping, or Bullet's additional damping), and the predicted
+  // transform of a sleeping floe whose box is settled (no velocity, no motion: the same transform
+  // as it got the step before, and only an awake body's is used).
+  void predictUnconstraintMotion(btScalar dt) override {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* body = m_nonStaticRigidBodies[i];
+      if (body->isStaticOrKinematicObject()) continue;
+      if (!body->isActive() && body->getUserIndex2() == kBoxSettled) continue;
+      if (body->getLinearDamping() != 0.0 || body->getAngularDamping() != 0.0) {
+        body->applyDamping(dt);
+      }
+      body->predictIntegratedTransform(dt, body->getInterpolationWorldTransform());
+    }
+  }
   void single_step(btScalar dt) {
     internalSingleStepSimulation(dt);
     clearForces();
