@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "iceload/estimator/error.hpp"
 
@@ -270,28 +272,35 @@ Hydrostatics hydrostatics(const HullMesh& mesh, double sinkage) {
 }
 
 Vec6 pressure_load(const HullMesh& mesh, const Vec3& p_n, const Mat3& R_nb, double rho, double g) {
-  // Depth of a body point: ζ = d + (R_nb r)_z, linear in r.
+  // Depth of a body point: ζ = d + (R_nb r)_z, linear in r; once per vertex.
   const Vec3 down_b = R_nb.row(2).transpose();
   const double d0 = p_n.z();
+  thread_local std::vector<double> depth;
+  depth.resize(mesh.vertices.size());
+  for (size_t i = 0; i < mesh.vertices.size(); ++i)
+    depth[i] = d0 + down_b.dot(mesh.vertices[i]);
   Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+  // −∫ p n dA with p linear: p̄ A n; moment −(∫ p r dA) × n, ∫ζ r dA = A/12 (Σζ_i r_i + Σζ Σr).
+  auto add = [&](const Vec3& a, const Vec3& b, const Vec3& e, double za, double zb, double ze) {
+    const Vec3 na = 0.5 * (b - a).cross(e - a);
+    const double sz = za + zb + ze;
+    F -= (sz / 3.0) * na;
+    const Vec3 zr = (za * a + zb * b + ze * e + sz * (a + b + e)) / 12.0;
+    M -= zr.cross(na);
+  };
   for (const auto& t : mesh.triangles) {
-    const std::array<Vec3, 3> v = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
-    const std::array<double, 3> z = {d0 + down_b.dot(v[0]), d0 + down_b.dot(v[1]),
-                                     d0 + down_b.dot(v[2])};
+    const std::array<double, 3> z = {depth[t[0]], depth[t[1]], depth[t[2]]};
     if (z[0] <= 0.0 && z[1] <= 0.0 && z[2] <= 0.0) continue;
-    const Clip c = clip_wetted(v, z);
-    for (int k = 1; k + 1 < c.n; ++k) {
-      const Vec3& a = c.p[0];
-      const Vec3& b = c.p[k];
-      const Vec3& e = c.p[k + 1];
-      const Vec3 na = 0.5 * (b - a).cross(e - a);
-      const double za = c.zeta[0], zb = c.zeta[k], ze = c.zeta[k + 1];
-      const double sz = za + zb + ze;
-      // −∫ p n dA with p linear: p̄ A n; moment −(∫ p r dA) × n, ∫ζ r dA = A/12 (Σζ_i r_i + Σζ Σr).
-      F -= (sz / 3.0) * na;
-      const Vec3 zr = (za * a + zb * b + ze * e + sz * (a + b + e)) / 12.0;
-      M -= zr.cross(na);
+    const Vec3& v0 = mesh.vertices[t[0]];
+    const Vec3& v1 = mesh.vertices[t[1]];
+    const Vec3& v2 = mesh.vertices[t[2]];
+    if (z[0] > 0.0 && z[1] > 0.0 && z[2] > 0.0) {  // wholly wet: the triangle itself
+      add(v0, v1, v2, z[0], z[1], z[2]);
+      continue;
     }
+    const Clip c = clip_wetted({v0, v1, v2}, z);
+    for (int k = 1; k + 1 < c.n; ++k)
+      add(c.p[0], c.p[k], c.p[k + 1], c.zeta[0], c.zeta[k], c.zeta[k + 1]);
   }
   Vec6 tau;
   tau << rho * g * F, rho * g * M;
