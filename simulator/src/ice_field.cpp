@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 
 #include "iceload/estimator/error.hpp"
 #include "iceload/simulator/random.hpp"
@@ -191,6 +193,109 @@ bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b, do
   return true;
 }
 
+namespace {
+
+// A polygon prepared for polygons_overlap's test: its edge normals and its own extent along each,
+// computed (when first needed) exactly as polygons_overlap computes them.
+class SatPolygon {
+ public:
+  static constexpr size_t kMax = 16;  // larger polygons go to polygons_overlap itself
+  // Refers to v's elements (which stay in place when the vector is moved).
+  explicit SatPolygon(const std::vector<Vec2>& v) : v_(v.data()), n_(v.size()) {}
+  std::span<const Vec2> vertices() const { return {v_, n_}; }
+  size_t size() const { return n_; }
+  // The unnormalised outward normal of edge k (cheap: to choose which axis to try first).
+  Vec2 rough_normal(size_t k) const {
+    const Vec2 e = v_[(k + 1) % n_] - v_[k];
+    return Vec2(e.y(), -e.x());
+  }
+  // Whether q is inside, at least `depth` from every edge's line (either orientation).
+  bool contains(const Vec2& q, double depth) const {
+    int sign = 0;
+    for (size_t k = 0; k < n_; ++k) {
+      const Vec2 e = v_[(k + 1) % n_] - v_[k];
+      const Vec2 w = q - v_[k];
+      const double c = e.x() * w.y() - e.y() * w.x();  // |e| × distance from the edge's line
+      const int sk = c > 0.0 ? 1 : -1;
+      if (c * c <= depth * depth * e.squaredNorm() || (sign != 0 && sk != sign)) return false;
+      sign = sk;
+    }
+    return n_ >= 3;
+  }
+  const Vec2& axis(size_t k) {
+    prepare(k);
+    return axis_[k];
+  }
+  double lo(size_t k) const { return lo_[k]; }  // after axis(k)
+  double hi(size_t k) const { return hi_[k]; }
+  void prepare_all() {
+    for (size_t k = 0; k < size(); ++k)
+      prepare(k);
+  }
+
+ private:
+  void prepare(size_t k) {
+    if (ready_[k]) return;
+    const Vec2 e = v_[(k + 1) % n_] - v_[k];
+    axis_[k] = Vec2(e.y(), -e.x()).normalized();
+    double l = 1e300, h = -1e300;
+    for (const Vec2& x : vertices()) {
+      const double t = axis_[k].dot(x);
+      l = std::min(l, t), h = std::max(h, t);
+    }
+    lo_[k] = l;
+    hi_[k] = h;
+    ready_[k] = true;
+  }
+  const Vec2* v_;
+  size_t n_;
+  std::array<Vec2, kMax> axis_;
+  std::array<double, kMax> lo_{}, hi_{};
+  std::array<bool, kMax> ready_{};
+};
+
+// polygons_overlap(a, b, gap) on prepared polygons: the same axes and the same arithmetic, so the
+// same answer (overlap unless one of the axes separates them, whatever the order they are tried
+// in). A common point inside both answers at once; otherwise the edge of each facing the other
+// polygon's centre is tried first.
+bool prepared_overlap(SatPolygon& a, const Vec2& ca, SatPolygon& b, const Vec2& cb, double gap) {
+  auto separates = [&](SatPolygon& own, const SatPolygon& other, size_t k) {
+    const Vec2& axis = own.axis(k);
+    double lo = 1e300, hi = -1e300;
+    for (const Vec2& x : other.vertices()) {
+      const double t = axis.dot(x);
+      lo = std::min(lo, t), hi = std::max(hi, t);
+    }
+    return own.hi(k) + gap <= lo || hi + gap <= own.lo(k);
+  };
+  auto facing = [](const SatPolygon& own, const Vec2& d) {
+    size_t best = 0;
+    double best_dot = own.rough_normal(0).dot(d);
+    for (size_t k = 1; k < own.size(); ++k) {
+      const double t = own.rough_normal(k).dot(d);
+      if (t > best_dot) best = k, best_dot = t;
+    }
+    return best;
+  };
+  // A point at least 1 µm inside both is a proof of overlap: then along any unit axis each
+  // interval reaches 1 µm past the point's projection on both sides, far beyond the round-off of
+  // the projections (≈ 1e-11 m at 20 km from the origin), so no axis can separate them.
+  for (const Vec2& q : {cb, ca, Vec2(0.5 * (ca + cb))}) {
+    if (a.contains(q, 1e-6) && b.contains(q, 1e-6)) return true;
+  }
+  const size_t fa = facing(a, cb - ca), fb = facing(b, ca - cb);
+  if (separates(a, b, fa) || separates(b, a, fb)) return false;
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (k != fa && separates(a, b, k)) return false;
+  }
+  for (size_t k = 0; k < b.size(); ++k) {
+    if (k != fb && separates(b, a, k)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::vector<FloeSpec> generate_tile(const IceFieldParams& p, uint64_t seed, int64_t i, int64_t j) {
   std::vector<FloeSpec> floes;
   if (!p.enabled || p.concentration <= 0.0) return floes;
@@ -208,6 +313,7 @@ std::vector<FloeSpec> generate_tile(const IceFieldParams& p, uint64_t seed, int6
     std::vector<Vec2> abs;
     Vec2 c;
     double r;
+    SatPolygon sat;  // refers to abs
   };
   std::vector<Placed> placed;
   double covered = 0.0;
@@ -221,9 +327,14 @@ std::vector<FloeSpec> generate_tile(const IceFieldParams& p, uint64_t seed, int6
     std::vector<Vec2> abs(poly.size());
     for (size_t k = 0; k < poly.size(); ++k)
       abs[k] = c + poly[k];
-    for (const Placed& q : placed) {
+    const bool prepared = abs.size() <= SatPolygon::kMax;
+    SatPolygon sat(abs);
+    for (Placed& q : placed) {
       if ((q.c - c).norm() >= q.r + r + p.gap) continue;
-      if (polygons_overlap(q.abs, abs, p.gap)) return false;
+      if (prepared ? prepared_overlap(q.sat, q.c, sat, c, p.gap)
+                   : polygons_overlap(q.abs, abs, p.gap)) {
+        return false;
+      }
     }
     return true;
   };
@@ -233,7 +344,9 @@ std::vector<FloeSpec> generate_tile(const IceFieldParams& p, uint64_t seed, int6
       abs[k] = c + poly[k];
     covered += polygon_moments(poly).area;
     floes.push_back({std::move(poly), c, thickness()});
-    placed.push_back({std::move(abs), c, r});
+    SatPolygon sat(abs);
+    if (abs.size() <= SatPolygon::kMax) sat.prepare_all();
+    placed.push_back({std::move(abs), c, r, sat});
   };
   // A floe of size d at up to `attempts` random positions; with `shrink`, where it does not fit
   // it is shrunk in 15 % steps (not below the minimum size) at the same position. Shrinking fills
