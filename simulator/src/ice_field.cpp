@@ -319,12 +319,14 @@ std::vector<FloeSpec> generate_tile(const IceFieldParams& p, uint64_t seed, int6
   double covered = 0.0;
 
   auto thickness = [&]() { return sample_thickness(rng, p); };
+  std::vector<Vec2> abs_buf, poly_buf;
   auto fits = [&](const std::vector<Vec2>& poly, double r, const Vec2& c) {
     if (c.x() - r < origin.x() + 0.5 * p.gap || c.x() + r > origin.x() + S - 0.5 * p.gap ||
         c.y() - r < origin.y() + 0.5 * p.gap || c.y() + r > origin.y() + S - 0.5 * p.gap) {
       return false;  // wholly inside the tile
     }
-    std::vector<Vec2> abs(poly.size());
+    std::vector<Vec2>& abs = abs_buf;  // reused: no allocation per candidate
+    abs.resize(poly.size());
     for (size_t k = 0; k < poly.size(); ++k)
       abs[k] = c + poly[k];
     const bool prepared = abs.size() <= SatPolygon::kMax;
@@ -364,7 +366,8 @@ std::vector<FloeSpec> generate_tile(const IceFieldParams& p, uint64_t seed, int6
         c = q.c + dist * Vec2(std::cos(th), std::sin(th));
       }
       for (double f = 1.0; f * d >= p.floe_size_min * (1.0 - 1e-12); f *= 0.85) {
-        std::vector<Vec2> poly = base;
+        std::vector<Vec2>& poly = poly_buf;  // reused: no allocation per trial
+        poly.assign(base.begin(), base.end());
         for (Vec2& v : poly)
           v *= f;
         const double r = circumradius(poly);
