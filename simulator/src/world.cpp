@@ -149,82 +149,31 @@ bool prisms_apart(const FloePrism& A, const btTransform& TA, const FloePrism& B,
   return false;
 }
 
-// Whether the edge normals or the thickness axis of floe F hold an axis along which the convex
-// hull H (a piece of the ship's hull) is more than `gap` away from F; `hint` as above.
-bool piece_floe_apart(const btConvexHullShape& H, const btTransform& TH, const FloePrism& F,
-                      const btTransform& TF, double gap, int& hint) {
-  const int nf = static_cast<int>(F.n.size());
-  const btVector3 d = TH.getOrigin() - TF.getOrigin();
-  const btVector3* pts = H.getUnscaledPoints();
-  const int np = H.getNumPoints();
-  auto test = [&](int k) {
-    btVector3 w;
-    double flo = -F.half_h, fhi = F.half_h;
-    if (k < nf) {
-      w = TF.getBasis() * btVector3(F.n[k].x(), F.n[k].y(), 0.0);
-      flo = F.lo[k];
-      fhi = F.hi[k];
-    } else {
-      w = TF.getBasis().getColumn(2);
-    }
-    const btVector3 a = w * TH.getBasis();  // w in H's axes
-    double mn = std::numeric_limits<double>::infinity(), mx = -mn;
-    for (int i = 0; i < np; ++i) {
-      const double t = a.dot(pts[i]);
-      mn = std::min(mn, t);
-      mx = std::max(mx, t);
-    }
-    const double off = w.dot(d);
-    return off + mn - fhi > gap || flo - (off + mx) > gap;
-  };
-  if (hint <= nf && test(hint)) return true;
-  for (int k = 0; k <= nf; ++k) {
-    if (k != hint && test(k)) {
-      hint = k;
-      return true;
-    }
-  }
-  return false;
-}
-
-constexpr int kHullPieceTag = 0x5b1;  // btCollisionShape::getUserIndex() of the hull's pieces
-
-// Floe–floe and hull-piece–floe pairs: Bullet's GJK (btConvexConvexAlgorithm, unchanged, it owns
-// the manifold) behind an exact pre-test. When the pair's manifold is empty and a separating axis
-// shows the two shapes further apart than their margins plus the manifold's contact-breaking
-// threshold, GJK could only find that no point is to be added, so it is not run: the result is
-// the same, bit for bit.
+// Floe–floe pairs: Bullet's GJK (btConvexConvexAlgorithm, unchanged, it owns the manifold) behind
+// an exact pre-test. When the pair's manifold is empty and a separating axis shows the prisms
+// further apart than the margins plus the manifold's contact-breaking threshold, GJK could only
+// find that no point is to be added, so it is not run: the result is the same, bit for bit.
 class FloePairAlgorithm : public btActivatingCollisionAlgorithm {
  public:
   FloePairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
                     const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
                     const btConvexConvexAlgorithm::CreateFunc& f)
       : btActivatingCollisionAlgorithm(ci, w0, w1),
-        inner_(ci.m_manifold, ci, w0, w1, f.m_pdSolver, f.m_numPerturbationIterations,
+        inner_(nullptr, ci, w0, w1, f.m_pdSolver, f.m_numPerturbationIterations,
                f.m_minimumPointsPerturbationThreshold) {}
 
   void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
                         const btDispatcherInfo& info, btManifoldResult* out) override {
     const btPersistentManifold* m = inner_.getManifold();
     if (m != nullptr && m->getNumContacts() == 0) {
+      const FloePrism* a = prism_of(w0);
+      const FloePrism* b = prism_of(w1);
       // GJK adds a point when the margin-inflated distance is at most the breaking threshold;
       // 1e-4 m of slack covers its round-off (its distance is an upper bound on the true one).
       const double gap = w0->getCollisionShape()->getMargin() +
                          w1->getCollisionShape()->getMargin() + m->getContactBreakingThreshold() +
                          1e-4;
-      const FloePrism* a = prism_of(w0);
-      const FloePrism* b = prism_of(w1);
-      bool apart = false;
-      if (a != nullptr && b != nullptr) {
-        apart = prisms_apart(*a, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_);
-      } else if (b != nullptr) {
-        apart = piece_floe_apart(*static_cast<const btConvexHullShape*>(w0->getCollisionShape()),
-                                 w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_);
-      } else {
-        apart = piece_floe_apart(*static_cast<const btConvexHullShape*>(w1->getCollisionShape()),
-                                 w1->getWorldTransform(), *a, w0->getWorldTransform(), gap, hint_);
-      }
-      if (apart) {
+      if (prisms_apart(*a, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_)) {
         return;
       }
     }
@@ -243,7 +192,7 @@ class FloePairAlgorithm : public btActivatingCollisionAlgorithm {
   int hint_ = 0;
 };
 
-// Convex-hull pairs: floe–floe and hull-piece–floe pairs get the pre-test, any other pair the
+// Convex-hull pairs: floe–floe pairs get the pre-test, every other pair (the hull's pieces) the
 // default algorithm.
 struct FloePairCreateFunc : public btCollisionAlgorithmCreateFunc {
   explicit FloePairCreateFunc(btCollisionAlgorithmCreateFunc* def)
@@ -251,12 +200,7 @@ struct FloePairCreateFunc : public btCollisionAlgorithmCreateFunc {
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* w0,
                                                  const btCollisionObjectWrapper* w1) override {
-    const int t0 = w0->getCollisionShape()->getUserIndex();
-    const int t1 = w1->getCollisionShape()->getUserIndex();
-    const bool floes = t0 == kFloeShapeTag && t1 == kFloeShapeTag;
-    const bool piece_floe = (t0 == kHullPieceTag && t1 == kFloeShapeTag) ||
-                            (t0 == kFloeShapeTag && t1 == kHullPieceTag);
-    if (floes || piece_floe) {
+    if (ci.m_manifold == nullptr && prism_of(w0) != nullptr && prism_of(w1) != nullptr) {
       // Larger than the dispatcher's pool blocks: freeCollisionAlgorithm frees it with
       // btAlignedFree (not a pool pointer).
       void* mem = btAlignedAlloc(sizeof(FloePairAlgorithm), 16);
@@ -538,7 +482,6 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
     shape->optimizeConvexHull();
     shape->initializePolyhedralFeatures();
     shape->setMargin(0.02);
-    shape->setUserIndex(kHullPieceTag);
     btTransform id;
     id.setIdentity();
     hull_shape->addChildShape(id, shape.get());
