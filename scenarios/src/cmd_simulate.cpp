@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "iceload/estimator/error.hpp"
+#include "iceload/scenarios/scenario.hpp"
 #include "iceload/simulator/run.hpp"
 #include "iceload/simulator/scenario.hpp"
 #include "progress.hpp"
@@ -27,7 +28,9 @@ struct SimulateArgs {
 };
 
 void run_simulate(const SimulateArgs& a) {
-  sim::SimOptions o = sim::parse_scenario_file(a.scenario);
+  // The closed loop's scenario format (the simulator's tables plus [scenario], [estimator],
+  // [score], all validated), so that every library scenario simulates as it is.
+  sim::SimOptions o = scenarios::parse_scenario(a.scenario).sim;
   if (a.seed) {
     if (*a.seed < 0) throw InputError(fmt::format("--seed: must be non-negative, got {}", *a.seed));
     o.run.seed = static_cast<uint64_t>(*a.seed);
