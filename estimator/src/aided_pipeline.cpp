@@ -7,11 +7,14 @@
 namespace iceload {
 namespace {
 
-constexpr std::array<int, 3> kPlanarDofs = {0, 1, 5};  // X, Y, N in (X, Y, Z, K, M, N)
+// The DoFs the aided pipeline models, (X, Y, K, N), as indices into (X, Y, Z, K, M, N).
+constexpr std::array<int, 4> kLoadDofs = {0, 1, 3, 5};
+constexpr std::array<const char*, 4> kLoadDofNames = {"X", "Y", "K", "N"};
 
-Vec6 planar6(const Vec3& xyn) {
+Vec6 to_dof6(const Vec4& xykn) {
   Vec6 load = unestimated_load();
-  load(0) = xyn.x(), load(1) = xyn.y(), load(5) = xyn.z();
+  for (size_t j = 0; j < kLoadDofs.size(); ++j)
+    load(kLoadDofs[j]) = xykn(static_cast<int>(j));
   return load;
 }
 
@@ -90,8 +93,9 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
       bseries_(BSeries::standard()),
       wls_(lever_arms(vessel), accel_sigmas(vessel, options.aided), options.max_condition),
       body_(rigid_body_model(vessel)),
+      dofs_{true, true, false, vessel.seakeeping.present, false, true},
       ins_(options.aided.ins, vessel.env.gravity, latitude_of(vessel)),
-      load_(options.aided.load_bandwidth, {true, true, false, false, false, true}),
+      load_(options.aided.load_bandwidth, dofs_),
       alpha_bias_(options.aided.alpha_bias_walk),
       gnss_monitor_("GNSS", 3.0, options.aided.nis_window),
       heading_monitor_("heading", 1.0, options.aided.nis_window) {
@@ -110,11 +114,18 @@ AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Ve
   const double u = v_b.x(), v = v_b.y();
   const double psi_dot = (T_euler(euler) * omega_b).z();
   const Vec6 inertia = newton_inertia_load(body_, a_b, alpha_b, v_b, omega_b);
+  const Vec3 prop = propulsion_load(vessel_, bseries_, propulsion_->state, u).tau;
+  const Vec3 hydro = hydrodynamic_load(vessel_, u, v, psi_dot);
+  const Vec3 wind = wind_load(vessel_, wind_->speed, wind_->angle);
+  // Roll ([seakeeping]): restoring and damping go with the hydrodynamic loads.
+  const RollMoments roll = vessel_.seakeeping.present
+                               ? roll_moments(vessel_, euler.x(), omega_b.x(), prop.y(), wind.y())
+                               : RollMoments{};
   PlanarLoads L;
-  L.inertia = Vec3(inertia(0), inertia(1), inertia(5));
-  L.prop = propulsion_load(vessel_, bseries_, propulsion_->state, u).tau;
-  L.hydro = hydrodynamic_load(vessel_, u, v, psi_dot);
-  L.wind = wind_load(vessel_, wind_->speed, wind_->angle);
+  L.inertia = Vec4(inertia(0), inertia(1), inertia(3), inertia(5));
+  L.prop = Vec4(prop.x(), prop.y(), roll.prop, prop.z());
+  L.hydro = Vec4(hydro.x(), hydro.y(), roll.restoring + roll.damping, hydro.z());
+  L.wind = Vec4(wind.x(), wind.y(), roll.wind, wind.z());
   return L;
 }
 
@@ -124,8 +135,8 @@ AidedPipeline::LoadJacobians AidedPipeline::load_jacobians(const Vec3& a_b, cons
                                                            const Vec3& v_b, const Vec3& omega_b,
                                                            const Vec3& euler,
                                                            const Mat3& R_nb) const {
-  using Mat3x9 = Eigen::Matrix<double, 3, 9>;
-  Mat3x9 d_inertia, d_prop, d_hydro;
+  using Mat4x9 = Eigen::Matrix<double, 4, 9>;
+  Mat4x9 d_inertia, d_prop, d_hydro;
   const double h[3] = {1e-4, 1e-4, 1e-6};  // m/s², m/s, rad/s
   for (int c = 0; c < 9; ++c) {
     Vec3 a_p = a_b, a_m = a_b, v_p = v_b, v_m = v_b, w_p = omega_b, w_m = omega_b;
@@ -149,6 +160,11 @@ AidedPipeline::LoadJacobians AidedPipeline::load_jacobians(const Vec3& a_b, cons
   J.inertia = d_inertia * chain;
   J.prop = d_prop * chain;
   J.hydro = d_hydro * chain;
+  // The roll restoring through the roll angle: δφ = T(Θ).row(0) δθ.
+  if (vessel_.seakeeping.present) {
+    const double k44 = vessel_.ship.mass * vessel_.env.gravity * vessel_.seakeeping.gm_transverse;
+    J.hydro.block<1, 3>(2, AidedIns::kTheta) += -k44 * std::cos(euler.x()) * T_euler(euler).row(0);
+  }
   return J;
 }
 
@@ -287,20 +303,21 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   // Step 3: Newton's law with the full model; the residual measures the ice load.
   const Vec3 alpha_b = out.alpha_b;
   const PlanarLoads loads = planar_loads(out.a_b, alpha_b, out.v_b, omega_b, euler);
-  out.inertia = planar6(loads.inertia);
-  out.prop = planar6(loads.prop);
-  out.hydro = planar6(loads.hydro);
-  out.wind = planar6(loads.wind);
+  out.inertia = to_dof6(loads.inertia);
+  out.prop = to_dof6(loads.prop);
+  out.hydro = to_dof6(loads.hydro);
+  out.wind = to_dof6(loads.wind);
   const Vec6 residual = out.inertia - out.prop - out.hydro - out.wind;
 
   // White part of the residual's noise: the WLS covariance through the masses.
   const Mat6& C = wls_.covariance(mask);
   const Vec3 m_t = Vec3::Constant(body_.mass) + body_.added_mass;
-  const double I_z = body_.inertia.z() + body_.added_inertia.z();
+  const Vec3 I_t = body_.inertia + body_.added_inertia;
   Vec6 var = Vec6::Zero();
   var(0) = m_t.x() * m_t.x() * C(0, 0);
   var(1) = m_t.y() * m_t.y() * C(1, 1);
-  var(5) = I_z * I_z * C(5, 5);
+  var(3) = I_t.x() * I_t.x() * C(3, 3);
+  var(5) = I_t.z() * I_t.z() * C(5, 5);
   const double dt_load = load_.initialized() ? epoch.t - t_load_ : 0.0;
   t_load_ = epoch.t;
   out.nis_load = load_.update(dt_load, residual, var);
@@ -311,18 +328,20 @@ bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   if (ins_.node_count() != jacobian_node_) {
     jacobian_node_ = ins_.node_count();
     jacobians_ = load_jacobians(out.a_b, alpha_b, out.v_b, omega_b, euler, R_nb);
-    const Eigen::Matrix<double, 3, AidedIns::N> J = jacobians_.residual();
+    const LoadJacobians::Mat J = jacobians_.residual();
     slow_variance_ = (J * ins_.P() * J.transpose()).diagonal();
     if (keep_history_) {
       node_jacobians_.resize(static_cast<size_t>(jacobian_node_));
       node_jacobians_.back() = jacobians_;
     }
   }
-  if (keep_history_) rows_.push_back({jacobian_node_ - 1, Vec3(var(0), var(1), var(5))});
+  if (keep_history_) rows_.push_back({jacobian_node_ - 1, Vec4(var(0), var(1), var(3), var(5))});
   out.ice_sigma = load_.sigma();
-  for (int j = 0; j < 3; ++j) {
-    const int i = kPlanarDofs[j];
-    out.ice_sigma(i) = std::sqrt(out.ice_sigma(i) * out.ice_sigma(i) + slow_variance_(j));
+  for (size_t j = 0; j < kLoadDofs.size(); ++j) {
+    const int i = kLoadDofs[j];
+    if (!dofs_[static_cast<size_t>(i)]) continue;
+    out.ice_sigma(i) =
+        std::sqrt(out.ice_sigma(i) * out.ice_sigma(i) + slow_variance_(static_cast<int>(j)));
   }
   out.nis_gnss = nis_gnss_;
   out.nis_heading = nis_heading_;
@@ -350,15 +369,19 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
       if (columns[c] == name) return static_cast<int>(c);
     throw std::logic_error("estimate column missing: " + name);
   };
-  const std::array<const char*, 3> dof = {"X", "Y", "N"};
-  std::array<int, 3> c_inertia{}, c_prop{}, c_hydro{}, c_wind{}, c_ice{}, c_sigma{};
-  for (int j = 0; j < 3; ++j) {
-    c_inertia[j] = col(fmt::format("inertia_{}", dof[j]));
-    c_prop[j] = col(fmt::format("prop_{}", dof[j]));
-    c_hydro[j] = col(fmt::format("hydro_{}", dof[j]));
-    c_wind[j] = col(fmt::format("wind_{}", dof[j]));
-    c_ice[j] = col(fmt::format("ice_{}", dof[j]));
-    c_sigma[j] = col(fmt::format("ice_sigma_{}", dof[j]));
+  // The modelled DoFs that are estimated (columns exist for them only).
+  std::vector<int> est;  // indices into (X, Y, K, N)
+  for (size_t j = 0; j < kLoadDofs.size(); ++j)
+    if (dofs_[static_cast<size_t>(kLoadDofs[j])]) est.push_back(static_cast<int>(j));
+  std::array<int, 4> c_inertia{}, c_prop{}, c_hydro{}, c_wind{}, c_ice{}, c_sigma{};
+  for (int j : est) {
+    const std::string d = kLoadDofNames[static_cast<size_t>(j)];
+    c_inertia[j] = col("inertia_" + d);
+    c_prop[j] = col("prop_" + d);
+    c_hydro[j] = col("hydro_" + d);
+    c_wind[j] = col("wind_" + d);
+    c_ice[j] = col("ice_" + d);
+    c_sigma[j] = col("ice_sigma_" + d);
   }
   const int c_t = col("t"), c_n = col("n"), c_roll = col("roll"), c_u = col("u"), c_p = col("p"),
             c_ax = col("ax");
@@ -379,11 +402,11 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
     double t_prev = 0.0;
     for (size_t i = 0; read(row); ++i) {
       const RowRecord& rec = record(i);
-      const Vec3 correction =
+      const Vec4 correction =
           node_jacobians_[rec.node].residual() * nodes[static_cast<size_t>(rec.node)].error;
       Vec6 r = Vec6::Zero(), var = Vec6::Zero();
-      for (int j = 0; j < 3; ++j) {
-        const int k = kPlanarDofs[j];
+      for (int j : est) {
+        const int k = kLoadDofs[static_cast<size_t>(j)];
         r(k) =
             row[c_inertia[j]] - row[c_prop[j]] - row[c_hydro[j]] - row[c_wind[j]] + correction(j);
         var(k) = rec.variance(j);
@@ -399,7 +422,7 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
   CsvRowReader read = open_causal();
   const Vec3 g_n(0.0, 0.0, vessel_.env.gravity);
   long slow_node = -1;
-  Vec3 slow = Vec3::Zero();
+  Vec4 slow = Vec4::Zero();
   for (size_t i = 0; read(row); ++i) {
     const RowRecord& rec = record(i);
     const AidedIns::SmoothedNode& node = nodes[static_cast<size_t>(rec.node)];
@@ -427,14 +450,14 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
       row[c_p + k] = w_s(k);
     }
     // Loads: components corrected, the ice load and its uncertainty from the smoothers.
-    const Vec3 d_inertia = J.inertia * e, d_prop = J.prop * e, d_hydro = J.hydro * e;
+    const Vec4 d_inertia = J.inertia * e, d_prop = J.prop * e, d_hydro = J.hydro * e;
     if (rec.node != slow_node) {  // the INS part of the uncertainty, once per node
-      const Eigen::Matrix<double, 3, AidedIns::N> Jr = J.residual();
+      const LoadJacobians::Mat Jr = J.residual();
       slow = (Jr * node.P * Jr.transpose()).diagonal();
       slow_node = rec.node;
     }
-    for (int j = 0; j < 3; ++j) {
-      const int k = kPlanarDofs[j];
+    for (int j : est) {
+      const int k = kLoadDofs[static_cast<size_t>(j)];
       row[c_inertia[j]] += d_inertia(j);
       row[c_prop[j]] += d_prop(j);
       row[c_hydro[j]] += d_hydro(j);

@@ -106,7 +106,32 @@ RigidBodyModel rigid_body_model(const VesselParams& vessel) {
   m.inertia = Vec3(0.0, 0.0, s.yaw_inertia_rigid());
   m.added_mass = Vec3(s.added_mass_surge * s.mass, s.added_mass_sway * s.mass, 0.0);
   m.added_inertia = Vec3(0.0, 0.0, s.added_inertia_yaw * s.yaw_inertia_rigid());
+  const SeakeepingParams& k = vessel.seakeeping;
+  if (k.present) {
+    m.inertia.x() = k.roll_inertia;
+    m.inertia.y() = k.pitch_inertia;
+    m.added_inertia.x() = k.added_inertia_roll * k.roll_inertia;
+    m.added_inertia.y() = k.added_inertia_pitch * k.pitch_inertia;
+  }
   return m;
+}
+
+RollMoments roll_moments(const VesselParams& v, double roll, double p, double prop_y,
+                         double wind_y) {
+  const SeakeepingParams& k = v.seakeeping;
+  const double g = v.env.gravity, m = v.ship.mass;
+  const double k44 = m * g * k.gm_transverse;
+  const double I44 = k.roll_inertia * (1.0 + k.added_inertia_roll);
+  const double c_lin = 2.0 * k.roll_damping_ratio * std::sqrt(k44 * I44);
+  const double B = v.ship.beam;
+  const double c_quad = 0.5 * v.env.water_density * k.roll_drag_coefficient *
+                        v.ship.length_waterline * B * B * B * B / 32.0;
+  RollMoments r;
+  r.restoring = -k44 * std::sin(roll);
+  r.damping = -c_lin * p - c_quad * std::abs(p) * p;
+  r.prop = -k.shaft_depth * prop_y;
+  r.wind = k.wind_centre_height * wind_y;
+  return r;
 }
 
 Vec6 newton_inertia_load(const RigidBodyModel& m, const Vec3& a_b, const Vec3& alpha_b,

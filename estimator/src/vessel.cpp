@@ -80,6 +80,23 @@ void read_vessel_model(TomlTable& root, VesselParams& v) {
   prop.read("rudder_inflow_factor", p.rudder_inflow_factor, 0.0, 2.0);
   prop.finish();
 
+  if (root.has("seakeeping")) {
+    TomlTable sk = root.table("seakeeping");
+    SeakeepingParams& k = v.seakeeping;
+    k.present = true;
+    sk.require("roll_inertia");
+    sk.require("gm_transverse");
+    sk.read("roll_inertia", k.roll_inertia, 1.0, 1e15);
+    sk.read("pitch_inertia", k.pitch_inertia, 0.0, 1e15);
+    sk.read("added_inertia_roll", k.added_inertia_roll, 0.0, 10.0);
+    sk.read("added_inertia_pitch", k.added_inertia_pitch, 0.0, 10.0);
+    sk.read("gm_transverse", k.gm_transverse, 1e-3, 100.0);
+    sk.read("roll_damping_ratio", k.roll_damping_ratio, 0.0, 2.0);
+    sk.read("roll_drag_coefficient", k.roll_drag_coefficient, 0.0, 10.0);
+    sk.read("shaft_depth", k.shaft_depth, -50.0, 50.0);
+    sk.read("wind_centre_height", k.wind_centre_height, -50.0, 100.0);
+    sk.finish();
+  }
   TomlTable gnss = root.table("gnss");
   gnss.read_vec3("lever_arm", v.gnss.lever_arm_b);
   if (gnss.has("origin")) {
@@ -183,6 +200,16 @@ std::string vessel_to_toml(const VesselParams& v) {
   fmt::format_to(out, "rudder_drag_min = {}\nrudder_drag_max = {}\nrudder_inflow_factor = {}\n\n",
                  p.rudder_drag_min, p.rudder_drag_max, p.rudder_inflow_factor);
   const Vec3& g = v.gnss.lever_arm_b;
+  if (v.seakeeping.present) {
+    const SeakeepingParams& k = v.seakeeping;
+    fmt::format_to(out,
+                   "[seakeeping]\nroll_inertia = {}\npitch_inertia = {}\nadded_inertia_roll = {}\n"
+                   "added_inertia_pitch = {}\ngm_transverse = {}\nroll_damping_ratio = {}\n"
+                   "roll_drag_coefficient = {}\nshaft_depth = {}\nwind_centre_height = {}\n\n",
+                   k.roll_inertia, k.pitch_inertia, k.added_inertia_roll, k.added_inertia_pitch,
+                   k.gm_transverse, k.roll_damping_ratio, k.roll_drag_coefficient, k.shaft_depth,
+                   k.wind_centre_height);
+  }
   fmt::format_to(out, "[gnss]\nlever_arm = [{}, {}, {}]\n", g.x(), g.y(), g.z());
   if (v.gnss.has_origin) {
     fmt::format_to(out, "origin = [{}, {}, {}]\n", v.gnss.origin_lat_deg, v.gnss.origin_lon_deg,

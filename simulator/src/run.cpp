@@ -14,6 +14,7 @@
 
 #include "iceload/estimator/csv.hpp"
 #include "iceload/estimator/error.hpp"
+#include "iceload/simulator/hull.hpp"
 
 namespace iceload::sim {
 
@@ -59,6 +60,21 @@ std::string mounting_toml(const SimOptions& o, const std::vector<Vec3>& mounting
 
 VesselParams told_vessel(const SimOptions& o) {
   VesselParams v = o.vessel;
+  // The roll model of the hull as simulated (the estimator's [seakeeping]): mass properties,
+  // GM_T of the mesh at rest, the damping and the load heights of HullParams.
+  const MassProperties mp = mass_properties(v, o.hull);
+  const Hydrostatics hs = hydrostatics(make_hull_mesh(v, o.hull));
+  SeakeepingParams& k = v.seakeeping;
+  k.present = true;
+  k.roll_inertia = mp.inertia.x();
+  k.pitch_inertia = mp.inertia.y();
+  k.added_inertia_roll = o.hull.added_inertia_roll;
+  k.added_inertia_pitch = o.hull.added_inertia_pitch;
+  k.gm_transverse = hs.gm_transverse;
+  k.roll_damping_ratio = o.hull.roll_damping_ratio;
+  k.roll_drag_coefficient = o.hull.roll_drag_coefficient;
+  k.shaft_depth = o.hull.shaft_depth;
+  k.wind_centre_height = o.hull.wind_centre_height;
   v.gnss.has_origin = true;
   v.gnss.origin_lat_deg = o.sensors.origin_lat;
   v.gnss.origin_lon_deg = o.sensors.origin_lon;

@@ -109,6 +109,12 @@ TEST(ClosedLoop, OdenMarginalIceZoneShort) {
   EXPECT_GT(band(dof(sm, "N"), 0.2).corr, 0.93);
   EXPECT_LT(a.motion.pitch_deg_max, 0.35);  // no deceleration tilt
   EXPECT_NEAR(dof(a, "X").consistency.nees, 1.0, 1.0);
+  // Roll (the simulator's vessel.toml has [seakeeping]): the fluctuations follow (0.2 Hz
+  // correlation measured 0.985 / 0.994); the mean does not — +1.2 MN·m against 0.07 true, the
+  // restoring m g GM_T (14 MN·m per degree) times the 0.08° roll the calibration leaves
+  // (docs/accuracy.md).
+  EXPECT_GT(band(dof(a, "K"), 0.2).corr, 0.95);
+  EXPECT_GT(band(dof(sm, "K"), 0.2).corr, 0.97);
 }
 
 TEST(ClosedLoop, DensePackShort) {

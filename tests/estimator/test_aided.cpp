@@ -225,6 +225,77 @@ TEST(AidedPipeline, SteadyTurnKeepsTheCoriolisLoad) {
   EXPECT_LT(a.rms_roll, 0.01);
 }
 
+// Oden with the roll model the simulator writes for its hull ([seakeeping] of vessel.toml).
+VesselParams oden_with_seakeeping() {
+  VesselParams v = oden_vessel();
+  SeakeepingParams& k = v.seakeeping;
+  k.present = true;
+  k.roll_inertia = 1.64e9;
+  k.pitch_inertia = 9.43e9;
+  k.added_inertia_roll = 0.2;
+  k.added_inertia_pitch = 1.0;
+  k.gm_transverse = 6.38;
+  k.roll_damping_ratio = 0.05;
+  k.roll_drag_coefficient = 0.05;
+  k.shaft_depth = 5.5;
+  k.wind_centre_height = 10.0;
+  return v;
+}
+
+TEST(AidedPipeline, RollMomentFromTheHydrostaticRestoring) {
+  // The turn with 3° roll waves (9 s): the roll ice moment the trajectory implies under the
+  // vessel's roll model, K = (I + A44) ṗ + (ω × I ω)_x − K_restoring − K_damping − K_prop − K_wind.
+  test::TrajectoryParams tp;
+  const test::AnalyticTrajectory traj(tp);
+  test::SyntheticOptions so;
+  so.duration = 200.0;
+  const test::SyntheticRun run(traj, oden_with_seakeeping(), so);
+  AidedPipeline p(run.vessel(), PipelineOptions{});
+  ASSERT_TRUE(p.estimated_dofs()[3]);
+  ASSERT_FALSE(AidedPipeline(oden_vessel(), PipelineOptions{}).estimated_dofs()[3]);
+  double sum_err = 0.0, sum_err2 = 0.0, sum_true2 = 0.0;
+  long n = 0;
+  struct Sink {
+    AidedPipeline& p;
+    const test::SyntheticRun& run;
+    const test::SyntheticOptions& so;
+    double &sum_err, &sum_err2, &sum_true2;
+    long& n;
+    void gnss(const GnssFix& f) { p.on_gnss(f); }
+    void heading(const HeadingSample& h) { p.on_heading(h); }
+    void wind(const WindSample& w) { p.on_wind(w); }
+    void propulsion(const PropulsionSample& q) { p.on_propulsion(q); }
+    void imu(const ImuEpoch& epoch, const test::TrajectoryPoint& x) {
+      Estimate est;
+      if (!p.on_imu(epoch, est) || epoch.t < 60.0) return;
+      const VesselParams& v = run.vessel();
+      const Vec6 inertia =
+          newton_inertia_load(rigid_body_model(v), x.a_b, x.alpha_b, x.v_b, x.omega_b);
+      const Vec3 prop = propulsion_load(v, BSeries::standard(), so.propulsion, x.v_b.x()).tau;
+      const Vec3 wind = wind_load(v, so.wind_speed, so.wind_angle);
+      const RollMoments r = roll_moments(v, x.euler.x(), x.omega_b.x(), prop.y(), wind.y());
+      const double truth = inertia(3) - r.restoring - r.damping - r.prop - r.wind;
+      const double e = est.ice(3) - truth;
+      sum_err += e;
+      sum_err2 += e * e;
+      sum_true2 += (r.restoring) * (r.restoring);
+      ++n;
+    }
+  };
+  run.generate(Sink{p, run, so, sum_err, sum_err2, sum_true2, n});
+  const double rms = std::sqrt(sum_err2 / static_cast<double>(n));
+  const double restoring_rms = std::sqrt(sum_true2 / static_cast<double>(n));
+  std::printf(
+      "roll moment, noise-free: mean error %.1f kNm, RMS %.1f kNm against a restoring "
+      "moment of %.0f kNm RMS\n",
+      sum_err / static_cast<double>(n) / 1e3, rms / 1e3, restoring_rms / 1e3);
+  // The restoring moment of the 3° roll waves is 30 MN·m RMS. Noise-free, measured: error RMS
+  // 116 kN·m (0.4 %, the 2 Hz load filter's lag on the 9 s wave and the INS's roll), mean
+  // 3.9 kN·m. Bounds ≈ 3×.
+  EXPECT_LT(rms, 0.012 * restoring_rms);
+  EXPECT_LT(std::abs(sum_err / static_cast<double>(n)), 15e3);
+}
+
 // The INS's covariance against its actual errors over Monte-Carlo runs: NEES of attitude and
 // velocity (6 dof) at three times, averaged over 40 runs, inside the two-sided 95 % band.
 TEST(AidedIns, NeesOverMonteCarloRuns) {

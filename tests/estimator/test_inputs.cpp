@@ -183,6 +183,7 @@ TEST_F(InputFiles, VesselRoundTrip) {
   v.gnss.origin_alt = 12.0;
   v.imus[1].installation = Vec3(0.35, -0.65, 180.6) * kDegToRad;
   v.imus[2].file = "sensors/other name.csv";
+  v.seakeeping = {true, 1.6e9, 9.4e9, 0.25, 0.9, 6.25, 0.06, 0.04, 5.25, 11.0};
   const std::string text = vessel_to_toml(v);
   const VesselParams back = parse_vessel_toml_string(text, "roundtrip.toml");
   EXPECT_EQ(vessel_to_toml(back), text);
@@ -194,6 +195,23 @@ TEST_F(InputFiles, VesselRoundTrip) {
   // Angles pass through degrees with 12 significant digits: 1e-12 relative.
   EXPECT_LT((back.imus[1].installation - v.imus[1].installation).norm(), 1e-12 * kPi);
   EXPECT_EQ(back.imus[3].lever_arm_b, v.imus[3].lever_arm_b);
+  EXPECT_TRUE(back.seakeeping.present);
+  EXPECT_EQ(back.seakeeping.gm_transverse, 6.25);
+  EXPECT_EQ(back.seakeeping.wind_centre_height, 11.0);
+  // Without the table, none is written and none is read back.
+  EXPECT_FALSE(
+      parse_vessel_toml_string(vessel_to_toml(oden_vessel()), "o.toml").seakeeping.present);
+}
+
+TEST_F(InputFiles, SeakeepingValuesAndRequiredKeys) {
+  const std::string with = replace(
+      oden_toml(), "[gnss]", "[seakeeping]\nroll_inertia = 1.6e9\ngm_transverse = -2\n\n[gnss]");
+  const std::string m = vessel_error(with);
+  EXPECT_NAMES(m, (dir_ / "vessel.toml").string(), line_of(with, "gm_transverse"),
+               "'seakeeping.gm_transverse'");
+  const std::string missing =
+      replace(oden_toml(), "[gnss]", "[seakeeping]\nroll_inertia = 1.6e9\n\n[gnss]");
+  EXPECT_NE(vessel_error(missing).find("gm_transverse"), std::string::npos);
 }
 
 // ---- CSV ------------------------------------------------------------------------------------

@@ -8,8 +8,9 @@
 //     the Coriolis–centripetal and Munk terms the paper leaves out) minus the load models of §3.4
 //     → the residual, measured by the load filter (LoadFilter) whose state is the ice load
 //   → ice load and its standard deviation; NIS of every update; IMU fault handling.
-// Estimated DoFs: surge, sway, yaw (heave, roll and pitch need the hydrostatic and radiation
-// model the vessel description does not carry; docs/accuracy.md).
+// Estimated DoFs: surge, sway, yaw, and roll when vessel.toml has [seakeeping] (the hydrostatic
+// restoring, roll damping and inertia); heave and pitch are not observable with these sensors
+// (docs/accuracy.md).
 #pragma once
 
 #include <deque>
@@ -67,9 +68,8 @@ class AidedPipeline final : public Pipeline {
   AidedPipeline(const VesselParams& vessel, const PipelineOptions& options);
 
   std::string_view name() const override { return "aided"; }
-  std::array<bool, 6> estimated_dofs() const override {
-    return {true, true, false, false, false, true};
-  }
+  // X, Y, N; and K when the vessel has a [seakeeping] table.
+  std::array<bool, 6> estimated_dofs() const override { return dofs_; }
   bool tolerates_imu_faults() const override { return true; }
   bool reports_uncertainty() const override { return true; }
   bool can_smooth() const override { return true; }
@@ -90,19 +90,20 @@ class AidedPipeline final : public Pipeline {
 
  private:
   // Surge, sway and yaw components of eq. (1) at a motion state.
+  // (X, Y, K, N)
   struct PlanarLoads {
-    Vec3 inertia, prop, hydro, wind;
+    Vec4 inertia, prop, hydro, wind;
   };
   // Their Jacobians with respect to the INS error state (wind does not depend on it).
   struct LoadJacobians {
-    using Mat = Eigen::Matrix<double, 3, AidedIns::N>;
+    using Mat = Eigen::Matrix<double, 4, AidedIns::N>;
     Mat inertia = Mat::Zero(), prop = Mat::Zero(), hydro = Mat::Zero();
     Mat residual() const { return inertia - prop - hydro; }
   };
   // What the smoother needs of each estimate row.
   struct RowRecord {
     long node = 0;  // INS node (and Jacobians) the row belongs to
-    Vec3 variance;  // white variance of the residual (X, Y, N)
+    Vec4 variance;  // white variance of the residual (X, Y, K, N)
   };
 
   uint32_t select_imus(const ImuEpoch& epoch);
@@ -118,6 +119,7 @@ class AidedPipeline final : public Pipeline {
   WlsAccelerometer wls_;
   std::array<Mat3, kMaxImus> R_bs_;
   RigidBodyModel body_;
+  std::array<bool, 6> dofs_;
   AidedIns ins_;
   LoadFilter load_;
   std::optional<LocalNed> ned_;
@@ -140,7 +142,7 @@ class AidedPipeline final : public Pipeline {
   // Uncertainty from the INS, refreshed at each covariance node.
   long jacobian_node_ = -1;
   LoadJacobians jacobians_;
-  Vec3 slow_variance_ = Vec3::Zero();
+  Vec4 slow_variance_ = Vec4::Zero();
   // History for the smoother.
   bool keep_history_ = false;
   std::deque<LoadJacobians> node_jacobians_;  // by INS node

@@ -68,12 +68,22 @@ struct RigidBodyModel {
   Vec3 added_mass = Vec3::Zero();     // A11, A22, A33
   Vec3 added_inertia = Vec3::Zero();  // A44, A55, A66
 };
-// From the ship's particulars: surge/sway added mass, yaw inertia and added inertia. Roll and
-// pitch inertia and heave/roll/pitch added mass are not in vessel.toml and are zero, which leaves
-// X, Y and N exact up to the (I_yy − I_xx) p q and (A55 − A44) p q terms of N.
+// From the ship's particulars: surge/sway added mass, yaw inertia and added inertia; roll and
+// pitch inertia and added inertia from [seakeeping] when present (else zero, which leaves X, Y
+// and N exact up to the (I_yy − I_xx) p q and (A55 − A44) p q terms of N). Heave added mass is
+// not in vessel.toml (zero: it enters X only through q w).
 RigidBodyModel rigid_body_model(const VesselParams& vessel);
 Vec6 newton_inertia_load(const RigidBodyModel& model, const Vec3& a_b, const Vec3& alpha_b,
                          const Vec3& v_b, const Vec3& omega_b);
+
+// The roll moments other than inertia and ice, from [seakeeping]: hydrostatic restoring
+// −m g GM_T sin φ, linear and quadratic roll damping at roll rate p, and the roll moments of the
+// lateral propulsion and wind forces at their heights (K = −z_shaft Y_prop + h_wind Y_wind).
+struct RollMoments {
+  double restoring = 0.0, damping = 0.0, prop = 0.0, wind = 0.0;
+};
+RollMoments roll_moments(const VesselParams& vessel, double roll, double p, double prop_y,
+                         double wind_y);
 
 // Eq. (46), Palmer & Croasdale managed-ice surge load (N).
 struct ManagedIceParams {

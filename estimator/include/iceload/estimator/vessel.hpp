@@ -77,6 +77,22 @@ struct PropulsionParams {
   double rudder_inflow_factor = 0.5;  // k_r: u_r = u_a + k_r (u_s − u_a)
 };
 
+// Beyond the paper (its §3.4 has surge, sway and yaw only): what the aided pipeline needs to
+// estimate the roll ice moment K through the hydrostatic restoring, and the roll/pitch inertia of
+// the Coriolis terms. Optional: without a [seakeeping] table K is not estimated.
+struct SeakeepingParams {
+  bool present = false;
+  double roll_inertia = 0.0;           // I_xx, rigid body about CO, kg m²
+  double pitch_inertia = 0.0;          // I_yy, kg m²
+  double added_inertia_roll = 0.0;     // A44 / I_xx
+  double added_inertia_pitch = 0.0;    // A55 / I_yy
+  double gm_transverse = 0.0;          // GM_T, m: K = −m g GM_T sin φ
+  double roll_damping_ratio = 0.0;     // linear roll damping, fraction of critical
+  double roll_drag_coefficient = 0.0;  // K = −½ ρ C L_WL B⁴/32 |p| p
+  double shaft_depth = 0.0;            // m below CO where thrust and rudder forces act (K = −z Y)
+  double wind_centre_height = 0.0;     // m above CO of the lateral wind force (K = h Y)
+};
+
 struct ImuMount {
   std::filesystem::path file;        // relative to the run directory
   Vec3 lever_arm_b = Vec3::Zero();   // m, body axes from CO
@@ -95,6 +111,7 @@ struct VesselParams {
   HydroParams hydro;
   WindParams wind;
   PropulsionParams propulsion;
+  SeakeepingParams seakeeping;
   GnssMount gnss;
   std::vector<ImuMount> imus;
 };
