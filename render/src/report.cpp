@@ -288,6 +288,12 @@ std::vector<Plot> load_plots(const RunData& run, int width, double skip) {
       b.series.push_back(
           line("estimate − truth", t, scaled(ice_error(run, d, -1e300), k), colors::error, 1.0));
       b.series.push_back(hline("", 0.0, colors::truth, false, 0.8));
+      // The pipeline's own ±2σ (aided), beside its error.
+      if (const std::vector<double>* sigma = e.find("ice_sigma_" + d)) {
+        std::vector<double> hi = scaled(*sigma, 2.0 * k), lo = scaled(*sigma, -2.0 * k);
+        b.series.push_back(line("±2σ reported", t, std::move(hi), colors::green, 1.0, true));
+        b.series.push_back(line("", t, std::move(lo), colors::green, 1.0, true));
+      }
       f.panels.push_back(a);
       f.panels.push_back(b);
     }

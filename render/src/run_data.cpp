@@ -145,7 +145,7 @@ RunData read_run(const fs::path& run_dir) {
     if (std::find(header.begin(), header.end(), fmt::format("ice_{}", d)) != header.end()) {
       run.dofs.push_back(d);
     }
-    for (const char* comp : {"inertia", "prop", "hydro", "wind", "ice"}) {
+    for (const char* comp : {"inertia", "prop", "hydro", "wind", "ice", "ice_sigma"}) {
       optional.push_back(fmt::format("{}_{}", comp, d));
     }
   }
