@@ -211,17 +211,23 @@ void BM_AidedSmootherInMemory(benchmark::State& state) {
 BENCHMARK(BM_AidedSmootherInMemory)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The offline command's path: RunLog (CSV in) → pipeline → CsvWriter (estimate.csv out).
-void BM_EstimateRunDirectory(benchmark::State& state) {
-  const double duration = static_cast<double>(state.range(0));
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("iceload_bench_run_" + std::to_string(state.range(0)));
-  const test::AnalyticTrajectory traj;
-  const test::SyntheticRun run(traj, oden_vessel(), mems_options(duration));
+// A synthetic run directory of `seconds`, written once and kept in the temp directory.
+std::filesystem::path bench_run_dir(long seconds) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("iceload_bench_run_" + std::to_string(seconds));
   if (!std::filesystem::exists(dir / "estimate_ready")) {
+    const test::AnalyticTrajectory traj;
+    const test::SyntheticRun run(traj, oden_vessel(), mems_options(static_cast<double>(seconds)));
     std::filesystem::remove_all(dir);
     run.write_run_dir(dir);
     std::ofstream(dir / "estimate_ready") << "1";
   }
+  return dir;
+}
+
+void BM_EstimateRunDirectory(benchmark::State& state) {
+  const double duration = static_cast<double>(state.range(0));
+  const std::filesystem::path dir = bench_run_dir(state.range(0));
   const VesselParams vessel = parse_vessel_toml(dir / "vessel.toml");
   for (auto _ : state) {
     auto pipeline = make_pipeline("paper", vessel);  // the paper's, as issue 2 measured it
@@ -251,12 +257,7 @@ BENCHMARK(BM_EstimateRunDirectory)
 // the command makes).
 void BM_EstimateRunDirectoryAided(benchmark::State& state) {
   const bool smooth = state.range(0) != 0;
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "iceload_bench_run_2800";
-  if (!std::filesystem::exists(dir / "estimate_ready")) {
-    state.SkipWithError("run BM_EstimateRunDirectory/2800 first (it writes the run directory)");
-    return;
-  }
+  const std::filesystem::path dir = bench_run_dir(2800);
   const VesselParams vessel = parse_vessel_toml(dir / "vessel.toml");
   EstimateRequest request;
   request.pipeline = "aided";
