@@ -190,7 +190,7 @@ void BM_AidedSmootherInMemory(benchmark::State& state) {
       estimate_row(e, layout, row);
       rows.push_back(row);
     });
-    auto open = [&]() -> Pipeline::CsvRowReader {
+    auto open = [&]() -> Pipeline::RowReader {
       auto next = std::make_shared<size_t>(0);
       return [&rows, next](std::vector<double>& out) {
         if (*next >= rows.size()) return false;

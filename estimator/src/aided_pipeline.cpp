@@ -360,7 +360,7 @@ void AidedPipeline::keep_history() {
 // The smoothed estimate: the INS's RTS pass gives, for every covariance node, the error of the
 // causal (filtered) nominal state; each row is corrected to first order through the Jacobians
 // of its node; the corrected residuals go through the load filter again and its RTS pass.
-void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
+void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
                            const std::vector<std::string>& columns,
                            const std::function<void(const std::vector<double>&)>& write) {
   const std::vector<AidedIns::SmoothedNode> nodes = ins_.smooth();
@@ -398,7 +398,7 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
   filter.keep_history(true);
   std::vector<double> row;
   {
-    CsvRowReader read = open_causal();
+    RowReader read = open_causal();
     double t_prev = 0.0;
     for (size_t i = 0; read(row); ++i) {
       const RowRecord& rec = record(i);
@@ -419,7 +419,7 @@ void AidedPipeline::smooth(const std::function<CsvRowReader()>& open_causal,
   const std::vector<LoadFilter::Smoothed> loads = filter.smooth();
 
   // Pass 2: every row corrected and written.
-  CsvRowReader read = open_causal();
+  RowReader read = open_causal();
   const Vec3 g_n(0.0, 0.0, vessel_.env.gravity);
   long slow_node = -1;
   Vec4 slow = Vec4::Zero();

@@ -46,7 +46,7 @@ class RowSpool {
       throw InputError(fmt::format("{}: write failed", path_.string()));
     out_ = nullptr;
   }
-  Pipeline::CsvRowReader reader() const {
+  Pipeline::RowReader reader() const {
     std::shared_ptr<std::FILE> in(std::fopen(path_.string().c_str(), "rb"), [](std::FILE* f) {
       if (f) std::fclose(f);
     });

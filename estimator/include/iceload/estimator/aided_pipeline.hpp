@@ -74,7 +74,7 @@ class AidedPipeline final : public Pipeline {
   bool reports_uncertainty() const override { return true; }
   bool can_smooth() const override { return true; }
   void keep_history() override;
-  void smooth(const std::function<CsvRowReader()>& open_causal,
+  void smooth(const std::function<RowReader()>& open_causal,
               const std::vector<std::string>& columns,
               const std::function<void(const std::vector<double>&)>& write) override;
 

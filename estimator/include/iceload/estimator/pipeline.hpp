@@ -41,10 +41,10 @@ class Pipeline {
   // Smoothing over a whole log: keep_history() before the causal pass; after it, smooth()
   // reads the causal rows (`open_causal` opens them afresh, as often as needed; the reader
   // returns false at the end) and writes the smoothed rows, same columns, in order.
-  using CsvRowReader = std::function<bool(std::vector<double>& row)>;
+  using RowReader = std::function<bool(std::vector<double>& row)>;
   virtual bool can_smooth() const { return false; }
   virtual void keep_history() {}
-  virtual void smooth(const std::function<CsvRowReader()>& open_causal,
+  virtual void smooth(const std::function<RowReader()>& open_causal,
                       const std::vector<std::string>& columns,
                       const std::function<void(const std::vector<double>&)>& write) {
     (void)open_causal, (void)columns, (void)write;
