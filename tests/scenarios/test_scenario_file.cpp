@@ -89,6 +89,14 @@ TEST(ScenarioFile, ErrorsNameLineAndKey) {
   EXPECT_NE(e.find("unknown key 'scenaro'"), std::string::npos) << e;
   e = error_of("[vessel]\nname = \"titanic\"\n");
   EXPECT_NE(e.find("vessel.name"), std::string::npos) << e;
+  e = error_of("[estimator]\nsmooth = true\n");  // the paper pipeline cannot smooth
+  EXPECT_NE(e.find("case.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("estimator.smooth"), std::string::npos) << e;
+  EXPECT_EQ(error_of("[estimator]\npipeline = \"aided\"\nsmooth = true\n"), "");
+  e = error_of("[estimator]\npipeline = \"aided\"\nsmooth = \"yes\"\n");
+  EXPECT_NE(e.find("estimator.smooth"), std::string::npos) << e;
+  e = error_of("[estimator.aided]\nload_bandwidth_hz = 0\n");
+  EXPECT_NE(e.find("estimator.aided.load_bandwidth_hz"), std::string::npos) << e;
   e = error_of("[run]\nduration = 10\n[run]\n");
   EXPECT_NE(e.find("case.toml:3"), std::string::npos) << e;  // TOML syntax: table defined twice
 }
