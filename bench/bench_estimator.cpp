@@ -32,21 +32,26 @@ test::SyntheticOptions mems_options(double duration) {
   return so;
 }
 
+// Every stream of a synthetic run, in memory.
+Recorded record(const test::SyntheticRun& run) {
+  Recorded rec;
+  struct Sink {
+    Recorded& r;
+    void gnss(const GnssFix& f) { r.gnss.push_back(f); }
+    void heading(const HeadingSample& s) { r.heading.push_back(s); }
+    void wind(const WindSample& s) { r.wind.push_back(s); }
+    void propulsion(const PropulsionSample& s) { r.prop.push_back(s); }
+    void imu(const ImuEpoch& e, const test::TrajectoryPoint&) { r.imu.push_back(e); }
+  };
+  run.generate(Sink{rec});
+  return rec;
+}
+
 // Sensor streams of one minute, replayed with shifted times to make any duration.
 const Recorded& minute() {
   static const Recorded r = [] {
-    Recorded rec;
     const test::AnalyticTrajectory traj;
-    struct Sink {
-      Recorded& r;
-      void gnss(const GnssFix& f) { r.gnss.push_back(f); }
-      void heading(const HeadingSample& s) { r.heading.push_back(s); }
-      void wind(const WindSample& s) { r.wind.push_back(s); }
-      void propulsion(const PropulsionSample& s) { r.prop.push_back(s); }
-      void imu(const ImuEpoch& e, const test::TrajectoryPoint&) { r.imu.push_back(e); }
-    };
-    test::SyntheticRun(traj, oden_vessel(), mems_options(60.0)).generate(Sink{rec});
-    return rec;
+    return record(test::SyntheticRun(traj, oden_vessel(), mems_options(60.0)));
   }();
   return r;
 }
@@ -106,22 +111,12 @@ BENCHMARK(BM_PaperPipelineInMemory)->Arg(2800)->Unit(benchmark::kMillisecond)->M
 // A whole 2800 s log in memory (no replayed minutes: the INS would see the GNSS jump).
 const Recorded& transit() {
   static const Recorded r = [] {
-    Recorded rec;
-    static const test::AnalyticTrajectory traj;
-    struct Sink {
-      Recorded& r;
-      void gnss(const GnssFix& f) { r.gnss.push_back(f); }
-      void heading(const HeadingSample& s) { r.heading.push_back(s); }
-      void wind(const WindSample& s) { r.wind.push_back(s); }
-      void propulsion(const PropulsionSample& s) { r.prop.push_back(s); }
-      void imu(const ImuEpoch& e, const test::TrajectoryPoint&) { r.imu.push_back(e); }
-    };
+    const test::AnalyticTrajectory traj;
     test::SyntheticOptions so = mems_options(2800.0);
     so.sigma_accel = 0.006;
     so.sigma_gyro = 1.2e-3;
     so.sigma_gnss = 0.5;
-    test::SyntheticRun(traj, oden_vessel(), so).generate(Sink{rec});
-    return rec;
+    return record(test::SyntheticRun(traj, oden_vessel(), so));
   }();
   return r;
 }

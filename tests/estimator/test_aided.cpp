@@ -5,6 +5,7 @@
 // and IMU faults in a run directory.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 
 #include "iceload/estimator/aided_pipeline.hpp"
@@ -120,6 +121,30 @@ Vec3 implied_ice_load_full(const test::SyntheticRun& run, const test::SyntheticO
          wind_load(v, so.wind_speed, so.wind_angle);
 }
 
+// Feeds every stream of a synthetic run to pipeline `p`. Each IMU epoch may first be changed by
+// `edit_epoch` (faults); after the pipeline has seen it, `on_estimate(epoch, truth, estimate)`
+// is called with the estimate, or null when the pipeline made none.
+template <typename P, typename F>
+void feed(P& p, const test::SyntheticRun& run, F&& on_estimate,
+          const std::function<void(ImuEpoch&)>& edit_epoch = {}) {
+  struct Sink {
+    P& p;
+    F& on_estimate;
+    const std::function<void(ImuEpoch&)>& edit;
+    void gnss(const GnssFix& f) { p.on_gnss(f); }
+    void heading(const HeadingSample& h) { p.on_heading(h); }
+    void wind(const WindSample& w) { p.on_wind(w); }
+    void propulsion(const PropulsionSample& q) { p.on_propulsion(q); }
+    void imu(ImuEpoch epoch, const test::TrajectoryPoint& x) {
+      if (edit) edit(epoch);
+      Estimate est;
+      const bool made = p.on_imu(epoch, est);
+      on_estimate(epoch, x, made ? &est : nullptr);
+    }
+  };
+  run.generate(Sink{p, on_estimate, edit_epoch});
+}
+
 struct RunStats {
   double rms_pitch = 0, rms_roll = 0, max_pitch = 0, rms_v = 0;
   Vec3 mean_err = Vec3::Zero(), mean_true = Vec3::Zero();
@@ -131,32 +156,20 @@ template <typename P>
 RunStats run_through(P& pipeline, const test::SyntheticRun& run, const test::SyntheticOptions& so,
                      double from, double to, bool full_model) {
   RunStats s;
-  struct Sink {
-    P& p;
-    const test::SyntheticRun& run;
-    const test::SyntheticOptions& so;
-    RunStats& s;
-    double from, to;
-    bool full;
-    void gnss(const GnssFix& f) { p.on_gnss(f); }
-    void heading(const HeadingSample& h) { p.on_heading(h); }
-    void wind(const WindSample& w) { p.on_wind(w); }
-    void propulsion(const PropulsionSample& q) { p.on_propulsion(q); }
-    void imu(const ImuEpoch& epoch, const test::TrajectoryPoint& x) {
-      Estimate est;
-      if (!p.on_imu(epoch, est) || epoch.t < from || epoch.t >= to) return;
-      const Vec3 d = est.euler - x.euler;
-      s.rms_roll += d.x() * d.x();
-      s.rms_pitch += d.y() * d.y();
-      s.max_pitch = std::max(s.max_pitch, std::abs(d.y()) * kRadToDeg);
-      s.rms_v += std::pow(est.v_b.y() - x.v_b.y(), 2);
-      const Vec3 truth = full ? implied_ice_load_full(run, so, x) : run.implied_ice_load(x);
-      s.mean_err += Vec3(est.ice(0), est.ice(1), est.ice(5)) - truth;
-      s.mean_true += truth;
-      ++s.n;
-    }
-  };
-  run.generate(Sink{pipeline, run, so, s, from, to, full_model});
+  feed(pipeline, run,
+       [&](const ImuEpoch& epoch, const test::TrajectoryPoint& x, const Estimate* est) {
+         if (!est || epoch.t < from || epoch.t >= to) return;
+         const Vec3 d = est->euler - x.euler;
+         s.rms_roll += d.x() * d.x();
+         s.rms_pitch += d.y() * d.y();
+         s.max_pitch = std::max(s.max_pitch, std::abs(d.y()) * kRadToDeg);
+         s.rms_v += std::pow(est->v_b.y() - x.v_b.y(), 2);
+         const Vec3 truth =
+             full_model ? implied_ice_load_full(run, so, x) : run.implied_ice_load(x);
+         s.mean_err += Vec3(est->ice(0), est->ice(1), est->ice(5)) - truth;
+         s.mean_true += truth;
+         ++s.n;
+       });
   const double n = static_cast<double>(s.n);
   s.rms_roll = std::sqrt(s.rms_roll / n) * kRadToDeg;
   s.rms_pitch = std::sqrt(s.rms_pitch / n) * kRadToDeg;
@@ -219,7 +232,7 @@ TEST(AidedPipeline, SteadyTurnKeepsTheCoriolisLoad) {
               a.rms_roll, a.rms_pitch, a.mean_err.x() / 1e3, a.mean_err.y() / 1e3,
               a.mean_err.z() / 1e3);
   // The paper loses M_22 r u = 780 kN of sway load here (test_paper_pipeline.cpp); the full
-  // model keeps it. Noise-free, what remains is discretisation (measured < 1 kN, < 2 kNm).
+  // model keeps it. Noise-free, what remains is discretisation (measured < 1 kN, 7 kN m).
   EXPECT_LT(a.mean_err.head<2>().cwiseAbs().maxCoeff(), 5e3);
   EXPECT_LT(std::abs(a.mean_err.z()), 50e3);
   EXPECT_LT(a.rms_roll, 0.01);
@@ -255,34 +268,21 @@ TEST(AidedPipeline, RollMomentFromTheHydrostaticRestoring) {
   ASSERT_FALSE(AidedPipeline(oden_vessel(), PipelineOptions{}).estimated_dofs()[3]);
   double sum_err = 0.0, sum_err2 = 0.0, sum_true2 = 0.0;
   long n = 0;
-  struct Sink {
-    AidedPipeline& p;
-    const test::SyntheticRun& run;
-    const test::SyntheticOptions& so;
-    double &sum_err, &sum_err2, &sum_true2;
-    long& n;
-    void gnss(const GnssFix& f) { p.on_gnss(f); }
-    void heading(const HeadingSample& h) { p.on_heading(h); }
-    void wind(const WindSample& w) { p.on_wind(w); }
-    void propulsion(const PropulsionSample& q) { p.on_propulsion(q); }
-    void imu(const ImuEpoch& epoch, const test::TrajectoryPoint& x) {
-      Estimate est;
-      if (!p.on_imu(epoch, est) || epoch.t < 60.0) return;
-      const VesselParams& v = run.vessel();
-      const Vec6 inertia =
-          newton_inertia_load(rigid_body_model(v), x.a_b, x.alpha_b, x.v_b, x.omega_b);
-      const Vec3 prop = propulsion_load(v, BSeries::standard(), so.propulsion, x.v_b.x()).tau;
-      const Vec3 wind = wind_load(v, so.wind_speed, so.wind_angle);
-      const RollMoments r = roll_moments(v, x.euler.x(), x.omega_b.x(), prop.y(), wind.y());
-      const double truth = inertia(3) - r.restoring - r.damping - r.prop - r.wind;
-      const double e = est.ice(3) - truth;
-      sum_err += e;
-      sum_err2 += e * e;
-      sum_true2 += (r.restoring) * (r.restoring);
-      ++n;
-    }
-  };
-  run.generate(Sink{p, run, so, sum_err, sum_err2, sum_true2, n});
+  feed(p, run, [&](const ImuEpoch& epoch, const test::TrajectoryPoint& x, const Estimate* est) {
+    if (!est || epoch.t < 60.0) return;
+    const VesselParams& v = run.vessel();
+    const Vec6 inertia =
+        newton_inertia_load(rigid_body_model(v), x.a_b, x.alpha_b, x.v_b, x.omega_b);
+    const Vec3 prop = propulsion_load(v, BSeries::standard(), so.propulsion, x.v_b.x()).tau;
+    const Vec3 wind = wind_load(v, so.wind_speed, so.wind_angle);
+    const RollMoments r = roll_moments(v, x.euler.x(), x.omega_b.x(), prop.y(), wind.y());
+    const double truth = inertia(3) - r.restoring - r.damping - r.prop - r.wind;
+    const double e = est->ice(3) - truth;
+    sum_err += e;
+    sum_err2 += e * e;
+    sum_true2 += r.restoring * r.restoring;
+    ++n;
+  });
   const double rms = std::sqrt(sum_err2 / static_cast<double>(n));
   const double restoring_rms = std::sqrt(sum_true2 / static_cast<double>(n));
   std::printf(
@@ -330,31 +330,19 @@ TEST(AidedIns, NeesOverMonteCarloRuns) {
     o.aided.ins.sigma_gnss_horizontal = o.aided.ins.sigma_gnss_vertical = so.sigma_gnss;
     o.aided.ins.sigma_heading = so.sigma_heading;
     AidedPipeline p(run.vessel(), o);
-    struct Sink {
-      AidedPipeline& p;
-      const std::array<double, 3>& checks;
-      std::array<double, 3>& nees;
-      void gnss(const GnssFix& f) { p.on_gnss(f); }
-      void heading(const HeadingSample& h) { p.on_heading(h); }
-      void wind(const WindSample& w) { p.on_wind(w); }
-      void propulsion(const PropulsionSample& q) { p.on_propulsion(q); }
-      void imu(const ImuEpoch& epoch, const test::TrajectoryPoint& x) {
-        Estimate est;
-        p.on_imu(epoch, est);
-        for (size_t c = 0; c < checks.size(); ++c) {
-          if (std::abs(epoch.t - checks[c]) > 1e-6) continue;
-          const AidedIns& ins = p.ins();
-          const Eigen::AngleAxisd err(ins.R_nb().transpose() * x.R_nb);  // R = R̂ Exp(δθ)
-          Eigen::Matrix<double, 6, 1> e;
-          e << err.angle() * err.axis(), x.v_n - ins.v_n();
-          Eigen::Matrix<double, 6, 6> P;
-          P << ins.P().block<3, 3>(0, 0), ins.P().block<3, 3>(0, 3), ins.P().block<3, 3>(3, 0),
-              ins.P().block<3, 3>(3, 3);
-          nees[c] += e.dot(P.ldlt().solve(e));
-        }
+    feed(p, run, [&](const ImuEpoch& epoch, const test::TrajectoryPoint& x, const Estimate*) {
+      for (size_t c = 0; c < checks.size(); ++c) {
+        if (std::abs(epoch.t - checks[c]) > 1e-6) continue;
+        const AidedIns& ins = p.ins();
+        const Eigen::AngleAxisd err(ins.R_nb().transpose() * x.R_nb);  // R = R̂ Exp(δθ)
+        Eigen::Matrix<double, 6, 1> e;
+        e << err.angle() * err.axis(), x.v_n - ins.v_n();
+        Eigen::Matrix<double, 6, 6> P;
+        P << ins.P().block<3, 3>(0, 0), ins.P().block<3, 3>(0, 3), ins.P().block<3, 3>(3, 0),
+            ins.P().block<3, 3>(3, 3);
+        nees[c] += e.dot(P.ldlt().solve(e));
       }
-    };
-    run.generate(Sink{p, checks, nees});
+    });
   }
   const test::Band band = test::mean_nees_band95(6, runs);
   for (size_t c = 0; c < checks.size(); ++c) {
@@ -503,27 +491,19 @@ TEST_F(ImuFaults, SurgeLoadHoldsThroughTheFaults) {
   AidedPipeline p(run_->vessel(), PipelineOptions{});
   double err_fault = 0.0, err_ok = 0.0;
   double n_fault = 0, n_ok = 0;
-  struct Sink {
-    AidedPipeline& p;
-    const test::SyntheticRun& run;
-    const test::SyntheticOptions& so;
-    double &err_fault, &err_ok;
-    double &n_fault, &n_ok;
-    void gnss(const GnssFix& f) { p.on_gnss(f); }
-    void heading(const HeadingSample& h) { p.on_heading(h); }
-    void wind(const WindSample& w) { p.on_wind(w); }
-    void propulsion(const PropulsionSample& q) { p.on_propulsion(q); }
-    void imu(ImuEpoch epoch, const test::TrajectoryPoint& x) {
-      const bool fault = epoch.t >= 100.0 && epoch.t < 160.0;
-      if (fault) epoch.valid[2] = false;
-      Estimate est;
-      if (!p.on_imu(epoch, est) || epoch.t < 60.0) return;
-      const double e = est.ice(0) - implied_ice_load_full(run, so, x).x();
-      (fault && epoch.t > 105.0 ? err_fault : err_ok) += e;
-      (fault && epoch.t > 105.0 ? n_fault : n_ok) += 1;
-    }
-  };
-  run_->generate(Sink{p, *run_, so_, err_fault, err_ok, n_fault, n_ok});
+  auto in_fault = [](double t) { return t >= 100.0 && t < 160.0; };
+  feed(
+      p, *run_,
+      [&](const ImuEpoch& epoch, const test::TrajectoryPoint& x, const Estimate* est) {
+        if (!est || epoch.t < 60.0) return;
+        const double e = est->ice(0) - implied_ice_load_full(*run_, so_, x).x();
+        const bool settled_fault = in_fault(epoch.t) && epoch.t > 105.0;
+        (settled_fault ? err_fault : err_ok) += e;
+        (settled_fault ? n_fault : n_ok) += 1;
+      },
+      [&](ImuEpoch& epoch) {
+        if (in_fault(epoch.t)) epoch.valid[2] = false;
+      });
   std::printf("mean surge error: %.1f kN with four IMUs, %.1f kN with three\n", err_ok / n_ok / 1e3,
               err_fault / n_fault / 1e3);
   // Measured 1–3 kN either way (the white-noise mean over 55 s); 15 kN = 5× that.
