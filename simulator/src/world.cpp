@@ -2,6 +2,7 @@
 
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
+#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <btBulletDynamicsCommon.h>
 #include <fmt/format.h>
 
@@ -149,15 +150,62 @@ bool prisms_apart(const FloePrism& A, const btTransform& TA, const FloePrism& B,
   return false;
 }
 
-// Floe–floe pairs: Bullet's GJK (btConvexConvexAlgorithm, unchanged, it owns the manifold) behind
-// an exact pre-test. When the pair's manifold is empty and a separating axis shows the prisms
-// further apart than the margins plus the manifold's contact-breaking threshold, GJK could only
-// find that no point is to be added, so it is not run: the result is the same, bit for bit.
-class FloePairAlgorithm : public btActivatingCollisionAlgorithm {
+// A piece of the hull's compound shape as the pre-test sees it: unit normals of its faces (hull
+// axes) and, per normal, the piece's extent along it — the maximum over the very points GJK
+// supports, so that the plane bounds the piece exactly.
+struct HullPieceFaces {
+  std::vector<btVector3> n;
+  std::vector<double> top;
+};
+
+constexpr int kHullPieceTag = 0x4e11;  // btCollisionShape::getUserIndex() of the hull pieces
+
+const HullPieceFaces* piece_of(const btCollisionObjectWrapper* w) {
+  const btCollisionShape* s = w->getCollisionShape();
+  return s->getUserIndex() == kHullPieceTag
+             ? static_cast<const HullPieceFaces*>(s->getUserPointer())
+             : nullptr;
+}
+
+// Whether a face plane of hull piece H (pose TH) has floe P (pose TP) more than `gap` beyond it.
+// `hint` is the face found last time, tried first; then the face the floe's origin lies furthest
+// beyond.
+bool piece_apart(const HullPieceFaces& H, const btTransform& TH, const FloePrism& P,
+                 const btTransform& TP, double gap, int& hint) {
+  const int nf = static_cast<int>(H.n.size());
+  const btVector3 c = (TP.getOrigin() - TH.getOrigin()) * TH.getBasis();  // floe origin, hull axes
+  auto test = [&](int f) {
+    double lo = 0.0, hi = 0.0;
+    prism_interval(P, TP.getBasis(), TH.getBasis() * H.n[f], lo, hi);
+    return H.n[f].dot(c) + lo - H.top[f] > gap;
+  };
+  if (hint < nf && test(hint)) return true;
+  int best = 0;
+  double s_best = -std::numeric_limits<double>::infinity();
+  for (int f = 0; f < nf; ++f) {
+    const double s = H.n[f].dot(c) - H.top[f];
+    if (s > s_best) {
+      s_best = s;
+      best = f;
+    }
+  }
+  if (best != hint && test(best)) {
+    hint = best;
+    return true;
+  }
+  return false;
+}
+
+// Floe–floe and hull-piece–floe pairs: Bullet's GJK (btConvexConvexAlgorithm, unchanged, it owns
+// the manifold) behind an exact pre-test. When the pair's manifold is empty and a separating axis
+// shows the two further apart than the margins plus the manifold's contact-breaking threshold,
+// GJK could only find that no point is to be added, so it is not run: the result is the same,
+// bit for bit.
+class PretestedPairAlgorithm : public btActivatingCollisionAlgorithm {
  public:
-  FloePairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
-                    const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
-                    const btConvexConvexAlgorithm::CreateFunc& f)
+  PretestedPairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
+                         const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                         const btConvexConvexAlgorithm::CreateFunc& f)
       : btActivatingCollisionAlgorithm(ci, w0, w1),
         inner_(nullptr, ci, w0, w1, f.m_pdSolver, f.m_numPerturbationIterations,
                f.m_minimumPointsPerturbationThreshold) {}
@@ -166,16 +214,12 @@ class FloePairAlgorithm : public btActivatingCollisionAlgorithm {
                         const btDispatcherInfo& info, btManifoldResult* out) override {
     const btPersistentManifold* m = inner_.getManifold();
     if (m != nullptr && m->getNumContacts() == 0) {
-      const FloePrism* a = prism_of(w0);
-      const FloePrism* b = prism_of(w1);
       // GJK adds a point when the margin-inflated distance is at most the breaking threshold;
       // 1e-4 m of slack covers its round-off (its distance is an upper bound on the true one).
       const double gap = w0->getCollisionShape()->getMargin() +
                          w1->getCollisionShape()->getMargin() + m->getContactBreakingThreshold() +
                          1e-4;
-      if (prisms_apart(*a, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_)) {
-        return;
-      }
+      if (apart(w0, w1, gap)) return;
     }
     inner_.processCollision(w0, w1, info, out);
   }
@@ -188,23 +232,41 @@ class FloePairAlgorithm : public btActivatingCollisionAlgorithm {
   }
 
  private:
+  bool apart(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, double gap) {
+    const FloePrism* a = prism_of(w0);
+    const FloePrism* b = prism_of(w1);
+    if (a != nullptr && b != nullptr) {
+      return prisms_apart(*a, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_);
+    }
+    if (const HullPieceFaces* h = piece_of(w0); h != nullptr && b != nullptr) {
+      return piece_apart(*h, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_);
+    }
+    if (const HullPieceFaces* h = piece_of(w1); h != nullptr && a != nullptr) {
+      return piece_apart(*h, w1->getWorldTransform(), *a, w0->getWorldTransform(), gap, hint_);
+    }
+    return false;
+  }
+
   btConvexConvexAlgorithm inner_;
   int hint_ = 0;
 };
 
-// Convex-hull pairs: floe–floe pairs get the pre-test, every other pair (the hull's pieces) the
-// default algorithm.
-struct FloePairCreateFunc : public btCollisionAlgorithmCreateFunc {
-  explicit FloePairCreateFunc(btCollisionAlgorithmCreateFunc* def)
+// Convex-hull pairs of two floes or of a hull piece and a floe get the pre-test, every other pair
+// the default algorithm.
+struct PretestedPairCreateFunc : public btCollisionAlgorithmCreateFunc {
+  explicit PretestedPairCreateFunc(btCollisionAlgorithmCreateFunc* def)
       : fallback(static_cast<btConvexConvexAlgorithm::CreateFunc*>(def)) {}
   btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                  const btCollisionObjectWrapper* w0,
                                                  const btCollisionObjectWrapper* w1) override {
-    if (ci.m_manifold == nullptr && prism_of(w0) != nullptr && prism_of(w1) != nullptr) {
+    const bool floe0 = prism_of(w0) != nullptr, floe1 = prism_of(w1) != nullptr;
+    const bool pretest = (floe0 && floe1) || (floe0 && piece_of(w1) != nullptr) ||
+                         (floe1 && piece_of(w0) != nullptr);
+    if (ci.m_manifold == nullptr && pretest) {
       // Larger than the dispatcher's pool blocks: freeCollisionAlgorithm frees it with
       // btAlignedFree (not a pool pointer).
-      void* mem = btAlignedAlloc(sizeof(FloePairAlgorithm), 16);
-      return new (mem) FloePairAlgorithm(ci, w0, w1, *fallback);
+      void* mem = btAlignedAlloc(sizeof(PretestedPairAlgorithm), 16);
+      return new (mem) PretestedPairAlgorithm(ci, w0, w1, *fallback);
     }
     return fallback->CreateCollisionAlgorithm(ci, w0, w1);
   }
@@ -323,10 +385,11 @@ struct World::Impl {
   // Bullet.
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
-  std::unique_ptr<FloePairCreateFunc> floe_pair_func;
+  std::unique_ptr<PretestedPairCreateFunc> pair_func;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<IceDynamicsWorld> bworld;
+  std::vector<std::unique_ptr<HullPieceFaces>> hull_faces;  // the shapes' user pointers
   std::vector<std::unique_ptr<btConvexHullShape>> hull_pieces;
   std::unique_ptr<btCompoundShape> hull_shape;
   std::unique_ptr<btRigidBody> hull_body;
@@ -456,10 +519,10 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
   // Bullet world, NED: gravity is ours.
   config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
-  floe_pair_func = std::make_unique<FloePairCreateFunc>(config->getCollisionAlgorithmCreateFunc(
+  pair_func = std::make_unique<PretestedPairCreateFunc>(config->getCollisionAlgorithmCreateFunc(
       CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE));
   dispatcher->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
-                                          floe_pair_func.get());
+                                          pair_func.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   bworld = std::make_unique<IceDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
@@ -482,6 +545,21 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
     shape->optimizeConvexHull();
     shape->initializePolyhedralFeatures();
     shape->setMargin(0.02);
+    // The pre-test's planes: the polyhedron's face normals, each bounded by the points.
+    auto faces = std::make_unique<HullPieceFaces>();
+    const btConvexPolyhedron& poly = *shape->getConvexPolyhedron();
+    for (int j = 0; j < poly.m_faces.size(); ++j) {
+      const btFace& f = poly.m_faces[j];
+      const btVector3 n = btVector3(f.m_plane[0], f.m_plane[1], f.m_plane[2]).normalized();
+      double top = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i < shape->getNumPoints(); ++i)
+        top = std::max(top, n.dot(shape->getUnscaledPoints()[i]));
+      faces->n.push_back(n);
+      faces->top.push_back(top);
+    }
+    shape->setUserIndex(kHullPieceTag);
+    shape->setUserPointer(faces.get());
+    hull_faces.push_back(std::move(faces));
     btTransform id;
     id.setIdentity();
     hull_shape->addChildShape(id, shape.get());
