@@ -521,8 +521,10 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
   dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
   pair_func = std::make_unique<PretestedPairCreateFunc>(config->getCollisionAlgorithmCreateFunc(
       CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE));
-  dispatcher->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE,
-                                          pair_func.get());
+  if (opt.solver.pretests) {
+    dispatcher->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE,
+                                            CONVEX_HULL_SHAPE_PROXYTYPE, pair_func.get());
+  }
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   bworld = std::make_unique<IceDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),

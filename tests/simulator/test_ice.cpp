@@ -142,6 +142,27 @@ void check_dense_field(double seconds) {
   ::testing::Test::RecordProperty("max_under_hull_time", std::to_string(st.max_under_hull_time));
 }
 
+// The separating-axis pre-tests before GJK are exact: the same field with and without them gives
+// the same hull motion, ice load and floes to the last bit. A pre-test that skipped a pair GJK
+// would have given a point would change a contact, and the field's chaos would spread it.
+TEST(IceField, PretestsBeforeGjkChangeNothing) {
+  SimOptions with = test::small_ice_options();
+  SimOptions without = with;
+  without.solver.pretests = false;
+  World a(with), b(without);
+  int contact_steps = 0;
+  for (int k = 0; k < 1500; ++k) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.loads().ice, b.loads().ice) << "t = " << a.time() << " s";
+    ASSERT_EQ(a.hull().v_n, b.hull().v_n) << "t = " << a.time() << " s";
+    contact_steps += a.loads().contacts > 0 ? 1 : 0;
+  }
+  EXPECT_GT(contact_steps, 500);  // the hull was in the ice most of the time
+  EXPECT_EQ(a.floe_positions(), b.floe_positions());
+  EXPECT_EQ(a.floe_velocities(), b.floe_velocities());
+}
+
 TEST(IceField, DenseFieldOneMinuteIsStable) {
   check_dense_field(60.0);
 }

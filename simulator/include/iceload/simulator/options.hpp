@@ -71,6 +71,9 @@ struct SolverParams {
   double angular_sleep = 0.10;    // rad/s
   bool polyhedral_floes = false;  // SAT/clipping manifolds for floes (slower; GJK otherwise)
   double margin = 0.04;           // m, collision margin of floes
+  // Exact separating-axis pre-tests before Bullet's GJK for floe–floe and hull-piece–floe pairs
+  // (off: every pair goes to GJK; the results are the same to the bit, only slower).
+  bool pretests = true;
 };
 
 struct SimOptions {
