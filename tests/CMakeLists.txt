@@ -21,6 +21,9 @@ endfunction()
 iceload_add_test_suite(estimator_tests ${CMAKE_CURRENT_SOURCE_DIR}/estimator iceload::estimator)
 if(ICELOAD_BUILD_SIMULATOR)
   iceload_add_test_suite(simulator_tests ${CMAKE_CURRENT_SOURCE_DIR}/simulator iceload::simulator iceload::estimator)
+  # The narrow phase is internal to the simulator; its test holds it against Bullet's own GJK.
+  target_include_directories(simulator_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(simulator_tests PRIVATE PkgConfig::BULLET)
 endif()
 iceload_add_test_suite(render_tests ${CMAKE_CURRENT_SOURCE_DIR}/render iceload::render iceload::estimator)
 

@@ -236,6 +236,7 @@ void read_scenario_tables(TomlTable& root, SimOptions& o) {
   solver.read("angular_sleep", o.solver.angular_sleep, 0.0, 5.0);
   solver.read("polyhedral_floes", o.solver.polyhedral_floes);
   solver.read("pretests", o.solver.pretests);
+  solver.read("warm_gjk", o.solver.warm_gjk);
   check_rate(solver, "contact_rate", o.solver.contact_rate, o.run.physics_rate);
   solver.finish();
 }

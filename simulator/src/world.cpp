@@ -1,8 +1,6 @@
 #include "iceload/simulator/world.hpp"
 
-#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
-#include <BulletCollision/CollisionShapes/btConvexPolyhedron.h>
 #include <btBulletDynamicsCommon.h>
 #include <fmt/format.h>
 
@@ -17,6 +15,7 @@
 #include "iceload/estimator/bseries.hpp"
 #include "iceload/estimator/error.hpp"
 #include "iceload/simulator/random.hpp"
+#include "narrowphase.hpp"
 
 namespace iceload::sim {
 
@@ -84,193 +83,6 @@ class ContactIslandManager : public btSimulationIslandManager {
       }
     }
   }
-};
-
-// A floe as the separating-axis pre-test sees it: a prism, its outline in the body's x-y plane
-// (counter-clockwise) extruded over ±half_h in z. Per edge k (v_k → v_k+1): the outward unit
-// normal and the interval [lo, hi] of the outline along it.
-struct FloePrism {
-  std::vector<Vec2> v;
-  std::vector<Vec2> n;
-  std::vector<double> lo, hi;
-  double half_h = 0.0;
-};
-
-constexpr int kFloeShapeTag = 0x1ce;  // btCollisionShape::getUserIndex() of the floe prisms
-
-const FloePrism* prism_of(const btCollisionObjectWrapper* w) {
-  const btCollisionShape* s = w->getCollisionShape();
-  return s->getUserIndex() == kFloeShapeTag ? static_cast<const FloePrism*>(s->getUserPointer())
-                                            : nullptr;
-}
-
-// Interval of prism P (pose T) along the world direction w, relative to w · origin.
-inline void prism_interval(const FloePrism& P, const btMatrix3x3& R, const btVector3& w, double& lo,
-                           double& hi) {
-  const btVector3 a = w * R;  // Rᵀ w: w in the axes of P
-  double mn = std::numeric_limits<double>::infinity(), mx = -mn;
-  for (const Vec2& v : P.v) {
-    const double d = a.x() * v.x() + a.y() * v.y();
-    mn = std::min(mn, d);
-    mx = std::max(mx, d);
-  }
-  const double z = std::abs(a.z()) * P.half_h;
-  lo = mn - z;
-  hi = mx + z;
-}
-
-// Whether the edge normals of the two outlines hold an axis along which the prisms are more than
-// `gap` apart (a proof that they are: a separating axis). `hint` is the axis found last time
-// (edges of A, then edges of B), tried first.
-bool prisms_apart(const FloePrism& A, const btTransform& TA, const FloePrism& B,
-                  const btTransform& TB, double gap, int& hint) {
-  const int na = static_cast<int>(A.n.size()), nb = static_cast<int>(B.n.size());
-  const btVector3 d = TB.getOrigin() - TA.getOrigin();
-  auto test = [&](int k) {
-    const bool own_a = k < na;
-    const FloePrism& O = own_a ? A : B;  // the prism whose edge gives the axis
-    const FloePrism& X = own_a ? B : A;
-    const btTransform& TO = own_a ? TA : TB;
-    const btTransform& TX = own_a ? TB : TA;
-    const int e = own_a ? k : k - na;
-    const btVector3 w = TO.getBasis() * btVector3(O.n[e].x(), O.n[e].y(), 0.0);
-    double lo = 0.0, hi = 0.0;
-    prism_interval(X, TX.getBasis(), w, lo, hi);
-    const double off = (own_a ? 1.0 : -1.0) * w.dot(d);  // X's origin relative to O's along w
-    // O spans [O.lo, O.hi] (z adds nothing: w lies in O's x-y plane), X spans [off+lo, off+hi].
-    return off + lo - O.hi[e] > gap || O.lo[e] - (off + hi) > gap;
-  };
-  if (hint < na + nb && test(hint)) return true;
-  for (int k = 0; k < na + nb; ++k) {
-    if (k != hint && test(k)) {
-      hint = k;
-      return true;
-    }
-  }
-  return false;
-}
-
-// A piece of the hull's compound shape as the pre-test sees it: unit normals of its faces (hull
-// axes) and, per normal, the piece's extent along it — the maximum over the very points GJK
-// supports, so that the plane bounds the piece exactly.
-struct HullPieceFaces {
-  std::vector<btVector3> n;
-  std::vector<double> top;
-};
-
-constexpr int kHullPieceTag = 0x4e11;  // btCollisionShape::getUserIndex() of the hull pieces
-
-const HullPieceFaces* piece_of(const btCollisionObjectWrapper* w) {
-  const btCollisionShape* s = w->getCollisionShape();
-  return s->getUserIndex() == kHullPieceTag
-             ? static_cast<const HullPieceFaces*>(s->getUserPointer())
-             : nullptr;
-}
-
-// Whether a face plane of hull piece H (pose TH) has floe P (pose TP) more than `gap` beyond it.
-// `hint` is the face found last time, tried first; then the face the floe's origin lies furthest
-// beyond.
-bool piece_apart(const HullPieceFaces& H, const btTransform& TH, const FloePrism& P,
-                 const btTransform& TP, double gap, int& hint) {
-  const int nf = static_cast<int>(H.n.size());
-  const btVector3 c = (TP.getOrigin() - TH.getOrigin()) * TH.getBasis();  // floe origin, hull axes
-  auto test = [&](int f) {
-    double lo = 0.0, hi = 0.0;
-    prism_interval(P, TP.getBasis(), TH.getBasis() * H.n[f], lo, hi);
-    return H.n[f].dot(c) + lo - H.top[f] > gap;
-  };
-  if (hint < nf && test(hint)) return true;
-  int best = 0;
-  double s_best = -std::numeric_limits<double>::infinity();
-  for (int f = 0; f < nf; ++f) {
-    const double s = H.n[f].dot(c) - H.top[f];
-    if (s > s_best) {
-      s_best = s;
-      best = f;
-    }
-  }
-  if (best != hint && test(best)) {
-    hint = best;
-    return true;
-  }
-  return false;
-}
-
-// Floe–floe and hull-piece–floe pairs: Bullet's GJK (btConvexConvexAlgorithm, unchanged, it owns
-// the manifold) behind an exact pre-test. When the pair's manifold is empty and a separating axis
-// shows the two further apart than the margins plus the manifold's contact-breaking threshold,
-// GJK could only find that no point is to be added, so it is not run: the result is the same,
-// bit for bit.
-class PretestedPairAlgorithm : public btActivatingCollisionAlgorithm {
- public:
-  PretestedPairAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
-                         const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
-                         const btConvexConvexAlgorithm::CreateFunc& f)
-      : btActivatingCollisionAlgorithm(ci, w0, w1),
-        inner_(nullptr, ci, w0, w1, f.m_pdSolver, f.m_numPerturbationIterations,
-               f.m_minimumPointsPerturbationThreshold) {}
-
-  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
-                        const btDispatcherInfo& info, btManifoldResult* out) override {
-    const btPersistentManifold* m = inner_.getManifold();
-    if (m != nullptr && m->getNumContacts() == 0) {
-      // GJK adds a point when the margin-inflated distance is at most the breaking threshold;
-      // 1e-4 m of slack covers its round-off (its distance is an upper bound on the true one).
-      const double gap = w0->getCollisionShape()->getMargin() +
-                         w1->getCollisionShape()->getMargin() + m->getContactBreakingThreshold() +
-                         1e-4;
-      if (apart(w0, w1, gap)) return;
-    }
-    inner_.processCollision(w0, w1, info, out);
-  }
-  btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
-                                 const btDispatcherInfo& info, btManifoldResult* out) override {
-    return inner_.calculateTimeOfImpact(b0, b1, info, out);
-  }
-  void getAllContactManifolds(btManifoldArray& manifolds) override {
-    inner_.getAllContactManifolds(manifolds);
-  }
-
- private:
-  bool apart(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, double gap) {
-    const FloePrism* a = prism_of(w0);
-    const FloePrism* b = prism_of(w1);
-    if (a != nullptr && b != nullptr) {
-      return prisms_apart(*a, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_);
-    }
-    if (const HullPieceFaces* h = piece_of(w0); h != nullptr && b != nullptr) {
-      return piece_apart(*h, w0->getWorldTransform(), *b, w1->getWorldTransform(), gap, hint_);
-    }
-    if (const HullPieceFaces* h = piece_of(w1); h != nullptr && a != nullptr) {
-      return piece_apart(*h, w1->getWorldTransform(), *a, w0->getWorldTransform(), gap, hint_);
-    }
-    return false;
-  }
-
-  btConvexConvexAlgorithm inner_;
-  int hint_ = 0;
-};
-
-// Convex-hull pairs of two floes or of a hull piece and a floe get the pre-test, every other pair
-// the default algorithm.
-struct PretestedPairCreateFunc : public btCollisionAlgorithmCreateFunc {
-  explicit PretestedPairCreateFunc(btCollisionAlgorithmCreateFunc* def)
-      : fallback(static_cast<btConvexConvexAlgorithm::CreateFunc*>(def)) {}
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
-                                                 const btCollisionObjectWrapper* w0,
-                                                 const btCollisionObjectWrapper* w1) override {
-    const bool floe0 = prism_of(w0) != nullptr, floe1 = prism_of(w1) != nullptr;
-    const bool pretest = (floe0 && floe1) || (floe0 && piece_of(w1) != nullptr) ||
-                         (floe1 && piece_of(w0) != nullptr);
-    if (ci.m_manifold == nullptr && pretest) {
-      // Larger than the dispatcher's pool blocks: freeCollisionAlgorithm frees it with
-      // btAlignedFree (not a pool pointer).
-      void* mem = btAlignedAlloc(sizeof(PretestedPairAlgorithm), 16);
-      return new (mem) PretestedPairAlgorithm(ci, w0, w1, *fallback);
-    }
-    return fallback->CreateCollisionAlgorithm(ci, w0, w1);
-  }
-  btConvexConvexAlgorithm::CreateFunc* fallback;
 };
 
 // Bullet's world with the substep exposed: we integrate the hull ourselves and step Bullet once
@@ -385,7 +197,7 @@ struct World::Impl {
   // Bullet.
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
-  std::unique_ptr<PretestedPairCreateFunc> pair_func;
+  std::unique_ptr<IcePairCreateFunc> pair_func;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<IceDynamicsWorld> bworld;
@@ -519,9 +331,11 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
   // Bullet world, NED: gravity is ours.
   config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
-  pair_func = std::make_unique<PretestedPairCreateFunc>(config->getCollisionAlgorithmCreateFunc(
-      CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE));
-  if (opt.solver.pretests) {
+  pair_func = std::make_unique<IcePairCreateFunc>(
+      config->getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE,
+                                              CONVEX_HULL_SHAPE_PROXYTYPE),
+      NarrowphaseSwitches{opt.solver.pretests, opt.solver.warm_gjk});
+  if (opt.solver.pretests || opt.solver.warm_gjk) {
     dispatcher->registerCollisionCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE,
                                             CONVEX_HULL_SHAPE_PROXYTYPE, pair_func.get());
   }
@@ -548,19 +362,8 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
     shape->initializePolyhedralFeatures();
     shape->setMargin(0.02);
     // The pre-test's planes: the polyhedron's face normals, each bounded by the points.
-    auto faces = std::make_unique<HullPieceFaces>();
-    const btConvexPolyhedron& poly = *shape->getConvexPolyhedron();
-    for (int j = 0; j < poly.m_faces.size(); ++j) {
-      const btFace& f = poly.m_faces[j];
-      const btVector3 n = btVector3(f.m_plane[0], f.m_plane[1], f.m_plane[2]).normalized();
-      double top = -std::numeric_limits<double>::infinity();
-      for (int i = 0; i < shape->getNumPoints(); ++i)
-        top = std::max(top, n.dot(shape->getUnscaledPoints()[i]));
-      faces->n.push_back(n);
-      faces->top.push_back(top);
-    }
-    shape->setUserIndex(kHullPieceTag);
-    shape->setUserPointer(faces.get());
+    auto faces = std::make_unique<HullPieceFaces>(make_hull_piece_faces(*shape));
+    tag_hull_piece(*shape, *faces);
     hull_faces.push_back(std::move(faces));
     btTransform id;
     id.setIdentity();
@@ -934,24 +737,8 @@ void World::Impl::spawn(const FloeSpec& f, const Vec3& v_n, bool awake, double d
   }
   fl.shape->recalcLocalAabb();
   fl.shape->setMargin(opt.solver.margin);
-  fl.prism = std::make_unique<FloePrism>();
-  FloePrism& P = *fl.prism;
-  P.v = fl.polygon_f;
-  P.half_h = 0.5 * h;
-  for (size_t e = 0; e < P.v.size(); ++e) {
-    const Vec2 d = P.v[(e + 1) % P.v.size()] - P.v[e];
-    const Vec2 n = Vec2(d.y(), -d.x()).normalized();
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Vec2& v : P.v) {
-      lo = std::min(lo, n.dot(v));
-      hi = std::max(hi, n.dot(v));
-    }
-    P.n.push_back(n);
-    P.lo.push_back(lo);
-    P.hi.push_back(hi);
-  }
-  fl.shape->setUserIndex(kFloeShapeTag);
-  fl.shape->setUserPointer(fl.prism.get());
+  fl.prism = std::make_unique<FloePrism>(make_floe_prism(fl.polygon_f, h));
+  tag_floe_shape(*fl.shape, *fl.prism);
   if (opt.solver.polyhedral_floes) fl.shape->initializePolyhedralFeatures();
   btRigidBody::btRigidBodyConstructionInfo ci(fl.props.mass, nullptr, fl.shape.get(),
                                               bt(fl.props.inertia));

@@ -14,9 +14,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Scores run_library(const std::string& name, fs::path* dir_out = nullptr) {
-  const Scenario s =
+Scores run_library(const std::string& name, fs::path* dir_out = nullptr, uint64_t seed = 0) {
+  Scenario s =
       parse_scenario(fs::path(ICELOAD_SOURCE_DIR) / "scenarios/library" / (name + ".toml"));
+  if (seed != 0) s.sim.run.seed = seed;  // 0: the scenario's own
   const fs::path dir = test::fresh_dir(name);
   const ClosedLoopResult r = run_closed_loop(s, dir);
   std::printf("%s", format_scores(r.scores).c_str());
@@ -118,19 +119,34 @@ TEST(ClosedLoop, OdenMarginalIceZoneShort) {
 }
 
 TEST(ClosedLoop, DensePackShort) {
-  // Dense pack at 2.5 m/s, voronoi placement (0.90 generated; 0.59 with the random placement
-  // before). Measured: mean surge −583.8 kN against −479.6 kN (−21.7 %), surge correlation 0.397
-  // at 1 Hz, yaw 0.2 Hz correlation 0.896. Not asserted, a finding: the surge correlation at
-  // 0.2 Hz over the 138 s scored depends on the field more than on the estimator — 0.088 with
-  // this seed, 0.558 with seed 22 — so the short case cannot bound it; docs/accuracy.md gives the
-  // 900 s case.
-  const Scores s = run_library("dense_pack_short");
-  const DofScore& x = dof(s, "X");
-  EXPECT_LT(x.mean_true, -100e3);
-  EXPECT_LT(std::abs(x.mean_rel_error), 0.45);
-  EXPECT_GT(band(x, 1.0).corr, 0.3);
-  EXPECT_GT(band(dof(s, "N"), 0.2).corr, 0.8);
-  EXPECT_LT(s.motion.pitch_deg_rmse, 0.2);  // measured 0.111° (seed 22: 0.158°)
+  // Dense pack at 2.5 m/s, voronoi placement (0.90 generated). Over the 138 s scored its scores
+  // depend on the realisation of the field more than on the estimator, so one seed cannot bound
+  // them: over seeds 1–8 the surge correlation at 1 Hz ran 0.30–0.69 (mean 0.51) and the yaw
+  // correlation at 0.2 Hz 0.77–0.93 (mean 0.84) with Bullet's GJK in the simulator, and 0.38–0.69
+  // (0.51) and 0.67–0.92 (0.79) with the warm-started GJK — the same contacts to round-off, other
+  // realisations once the field's chaos has grown it. A single seed held to 0.3 and 0.8 failed
+  // for 3 of the 8 seeds with either. So the seed-independent bounds are held per seed and the
+  // correlations as means over three seeds (21, the scenario's, 22, 23), each bound 3 standard
+  // deviations of such a mean (sd over the 16 runs / √3: 0.062 and 0.042) below the mean of the
+  // 16 runs (0.510, 0.815), rounded down: 0.3 and 0.68. Measured with seeds 21, 22, 23: 0.565 and
+  // 0.870 (per seed 0.275 / 0.723 / 0.696 and 0.858 / 0.884 / 0.867).
+  double corr_x = 0.0, corr_n = 0.0, pitch = 0.0;
+  const uint64_t seeds[] = {21, 22, 23};
+  for (uint64_t seed : seeds) {
+    const Scores s = run_library("dense_pack_short", nullptr, seed);
+    const DofScore& x = dof(s, "X");
+    EXPECT_LT(x.mean_true, -100e3) << "seed " << seed;              // ≈ −415 to −571 kN
+    EXPECT_LT(std::abs(x.mean_rel_error), 0.45) << "seed " << seed;  // 0.13–0.32 over seeds 1–8
+    corr_x += band(x, 1.0).corr / 3.0;
+    corr_n += band(dof(s, "N"), 0.2).corr / 3.0;
+    pitch += s.motion.pitch_deg_rmse / 3.0;
+  }
+  EXPECT_GT(corr_x, 0.3);
+  EXPECT_GT(corr_n, 0.68);
+  EXPECT_LT(pitch, 0.2);  // 0.11–0.20° over seeds 1–8
+  std::printf("dense pack, mean over seeds 21–23: surge corr (1 Hz) %.3f, yaw corr (0.2 Hz) %.3f, "
+              "pitch RMSE %.3f deg\n",
+              corr_x, corr_n, pitch);
 }
 
 TEST(ClosedLoop, IceEdgeShort) {

@@ -74,6 +74,11 @@ struct SolverParams {
   // Exact separating-axis pre-tests before Bullet's GJK for floe–floe and hull-piece–floe pairs
   // (off: every pair goes to GJK; the results are the same to the bit, only slower).
   bool pretests = true;
+  // The closest points of separated cores by a GJK warm-started from the pair's last separating
+  // direction (Bullet's btGjkEpaSolver2), else by Bullet's btGjkPairDetector (an intersection test
+  // and a GJK from a fixed axis on every call); overlapping cores go to btGjkPairDetector and its
+  // EPA either way. The same contacts to GJK's round-off; ≈ 30 % faster in a dense field.
+  bool warm_gjk = true;
 };
 
 struct SimOptions {
