@@ -81,23 +81,24 @@ TEST(ClosedLoop, OpenWaterCalmFalseAlarm) {
 }
 
 TEST(ClosedLoop, OdenMarginalIceZoneShort) {
-  // The paper's case, 300 s with a deceleration at 150–190 s. Measured: mean surge −886.6 kN
-  // against −746.2 kN true (−18.8 %), 0.2 Hz correlation 0.28, pitch RMSE 0.278° (max 0.689°,
+  // The paper's case, 300 s with a deceleration at 150–190 s. Measured (at 3933c4b; values of
+  // the run before the warm GJK in brackets): mean surge −876.2 kN against −737.4 kN true
+  // (−18.8 %; −886.6 / −746.2), 0.2 Hz correlation 0.28 (0.28), pitch RMSE 0.279° (max 0.692°,
   // in the deceleration: eq. (17) takes the deceleration for pitch, paper-notes.md).
   fs::path dir;
   const Scores s = run_library("oden_miz_short", &dir);
   const DofScore& x = dof(s, "X");
   EXPECT_LT(x.mean_true, -400e3);  // there is ice resistance
   EXPECT_LT(std::abs(x.mean_rel_error), 0.30);
-  EXPECT_GT(band(x, 1.0).corr, 0.25);  // measured 0.40
+  EXPECT_GT(band(x, 1.0).corr, 0.25);  // measured 0.38 (0.40)
   EXPECT_LT(s.motion.pitch_deg_rmse, 0.45);
   EXPECT_LT(s.motion.heading_deg_rmse, 0.05);   // measured 0.014°
-  EXPECT_GT(band(dof(s, "Y"), 1.0).corr, 0.6);  // measured 0.84
+  EXPECT_GT(band(dof(s, "Y"), 1.0).corr, 0.6);  // measured 0.91 (0.84)
 
-  // The aided pipeline on the same log. Measured, causal / smoothed: mean surge −2.4 % / −0.8 %;
-  // 0.2 Hz surge NRMSE 0.335 / 0.160 (paper 2.77), correlation X 0.961 / 0.989, Y 0.915 /
-  // 0.981, N 0.729 / 0.965; pitch max 0.239° (the 0.2° mean trim the level-ship calibration
-  // folds into the installation angles; paper 0.689°); causal NEES of ice_sigma_X 1.45.
+  // The aided pipeline on the same log. Measured, causal / smoothed: mean surge −2.5 % / −0.8 %;
+  // 0.2 Hz surge NRMSE 0.319 / 0.147 (paper 2.69), correlation X 0.965 / 0.991, Y 0.926 /
+  // 0.986, N 0.730 / 0.952; pitch max 0.242° (the 0.2° mean trim the level-ship calibration
+  // folds into the installation angles; paper 0.692°); causal NEES of ice_sigma_X 1.42.
   const Scores a = rescore_with_aided(dir, "oden_miz_short", false);
   const Scores sm = rescore_with_aided(dir, "oden_miz_short", true);
   fs::remove_all(dir);
@@ -111,7 +112,7 @@ TEST(ClosedLoop, OdenMarginalIceZoneShort) {
   EXPECT_LT(a.motion.pitch_deg_max, 0.35);  // no deceleration tilt
   EXPECT_NEAR(dof(a, "X").consistency.nees, 1.0, 1.0);
   // Roll (the simulator's vessel.toml has [seakeeping]): the fluctuations follow (0.2 Hz
-  // correlation measured 0.985 / 0.994); the mean does not — +1.2 MN·m against 0.07 true, the
+  // correlation measured 0.986 / 0.994); the mean does not — +1.0 MN·m against 0.08 true, the
   // restoring m g GM_T (14 MN·m per degree) times the 0.08° roll the calibration leaves
   // (docs/accuracy.md).
   EXPECT_GT(band(dof(a, "K"), 0.2).corr, 0.95);
@@ -150,8 +151,9 @@ TEST(ClosedLoop, DensePackShort) {
 }
 
 TEST(ClosedLoop, IceEdgeShort) {
-  // From open water into 0.9 m ice at north = 300 m (≈ 41 s). Measured: mean surge −693.6 kN
-  // against −627.1 kN (−10.6 %), 0.2 Hz correlation 0.785 in surge, 0.870 in sway.
+  // From open water into 0.9 m ice at north = 300 m (≈ 41 s). Measured: mean surge −704.5 kN
+  // against −637.8 kN (−10.5 %), 0.2 Hz correlation 0.739 in surge, 0.848 in sway (before the
+  // warm GJK: −693.6 / −627.1 kN, 0.785, 0.870).
   const Scores s = run_library("ice_edge_short");
   const DofScore& x = dof(s, "X");
   EXPECT_LT(x.mean_true, -300e3);
