@@ -7,23 +7,26 @@
 #   tools/bench_compare.sh /tmp/bench_simulator_old build/bench/bench_simulator BM_RealTimeFactor 5 rtf
 #
 # FILTER is passed as --benchmark_filter (default: all); COUNTER is the user counter to compare
-# (default rtf, the simulated seconds per CPU second of bench_simulator).
+# (default rtf, the simulated seconds per CPU second of bench_simulator). BENCH_CPU=N pins every
+# run to CPU N (taskset): on the 2-core VM of docs/performance.md CPU 0 repeats itself, CPU 1 not.
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
-  sed -n '2,10p' "$0" >&2
+  sed -n '2,12p' "$0" >&2
   exit 2
 fi
 old=$1 new=$2 filter=${3:-.} rounds=${4:-3} counter=${5:-rtf}
 for b in "$old" "$new"; do
   [[ -x $b ]] || { echo "bench_compare: $b: not an executable" >&2; exit 2; }
 done
+pin=()
+[[ -n ${BENCH_CPU:-} ]] && pin=(taskset -c "$BENCH_CPU")
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 for ((r = 1; r <= rounds; ++r)); do
   for tag in old new; do
     bin=$old
     [[ $tag == new ]] && bin=$new
-    "$bin" --benchmark_filter="$filter" 2>/dev/null |
+    "${pin[@]}" "$bin" --benchmark_filter="$filter" 2>/dev/null |
       awk -v tag="$tag" -v c="$counter" '$1 ~ /^BM_/ {
         for (i = 2; i <= NF; ++i) if (index($i, c "=") == 1) {
           v = substr($i, length(c) + 2); sub(/[^0-9.eE+-].*$/, "", v); print $1, tag, v } }' >>"$out"
