@@ -159,7 +159,7 @@ class IcePairAlgorithm : public btActivatingCollisionAlgorithm {
     CoreContact c;
     has_axis_ = separated_core_contact(s0, w0->getWorldTransform(), s1, w1->getWorldTransform(),
                                        axis_a_, c);
-    if (!has_axis_) {  // the cores overlap: Bullet's GJK and EPA
+    if (!has_axis_) {  // cores touching or overlapping, or GJK stopped short: Bullet's GJK (EPA)
       inner_.processCollision(w0, w1, info, out);
       return;
     }

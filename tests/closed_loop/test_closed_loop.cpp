@@ -136,7 +136,7 @@ TEST(ClosedLoop, DensePackShort) {
   for (uint64_t seed : seeds) {
     const Scores s = run_library("dense_pack_short", nullptr, seed);
     const DofScore& x = dof(s, "X");
-    EXPECT_LT(x.mean_true, -100e3) << "seed " << seed;              // ≈ −415 to −571 kN
+    EXPECT_LT(x.mean_true, -100e3) << "seed " << seed;               // ≈ −415 to −571 kN
     EXPECT_LT(std::abs(x.mean_rel_error), 0.45) << "seed " << seed;  // 0.13–0.32 over seeds 1–8
     corr_x += band(x, 1.0).corr / 3.0;
     corr_n += band(dof(s, "N"), 0.2).corr / 3.0;
@@ -145,9 +145,10 @@ TEST(ClosedLoop, DensePackShort) {
   EXPECT_GT(corr_x, 0.3);
   EXPECT_GT(corr_n, 0.68);
   EXPECT_LT(pitch, 0.2);  // 0.11–0.20° over seeds 1–8
-  std::printf("dense pack, mean over seeds 21–23: surge corr (1 Hz) %.3f, yaw corr (0.2 Hz) %.3f, "
-              "pitch RMSE %.3f deg\n",
-              corr_x, corr_n, pitch);
+  std::printf(
+      "dense pack, mean over seeds 21–23: surge corr (1 Hz) %.3f, yaw corr (0.2 Hz) %.3f, "
+      "pitch RMSE %.3f deg\n",
+      corr_x, corr_n, pitch);
 }
 
 TEST(ClosedLoop, IceEdgeShort) {

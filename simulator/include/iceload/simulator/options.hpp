@@ -77,7 +77,7 @@ struct SolverParams {
   // The closest points of separated cores by a GJK warm-started from the pair's last separating
   // direction (Bullet's btGjkEpaSolver2), else by Bullet's btGjkPairDetector (an intersection test
   // and a GJK from a fixed axis on every call); overlapping cores go to btGjkPairDetector and its
-  // EPA either way. The same contacts to GJK's round-off; ≈ 30 % faster in a dense field.
+  // EPA either way. The same contacts to GJK's round-off; the step ×1.15–1.3 faster in ice.
   bool warm_gjk = true;
 };
 
