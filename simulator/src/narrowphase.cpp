@@ -223,6 +223,18 @@ FloePrism make_floe_prism(const std::vector<Eigen::Vector2d>& outline, double h)
   return P;
 }
 
+std::unique_ptr<btConvexHullShape> make_hull_piece_shape(
+    const std::vector<Eigen::Vector3d>& points) {
+  auto shape = std::make_unique<btConvexHullShape>();
+  for (const Eigen::Vector3d& p : points)
+    shape->addPoint(btVector3(p.x(), p.y(), p.z()), false);
+  shape->recalcLocalAabb();
+  shape->optimizeConvexHull();
+  shape->initializePolyhedralFeatures();
+  shape->setMargin(0.02);
+  return shape;
+}
+
 HullPieceFaces make_hull_piece_faces(const btConvexHullShape& piece) {
   HullPieceFaces faces;
   const btConvexPolyhedron& poly = *piece.getConvexPolyhedron();

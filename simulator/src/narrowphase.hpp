@@ -12,6 +12,7 @@
 #include <btBulletCollisionCommon.h>
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 namespace iceload::sim {
@@ -28,6 +29,11 @@ struct FloePrism {
 
 // The prism of an outline (counter-clockwise, body axes) of thickness h.
 FloePrism make_floe_prism(const std::vector<Eigen::Vector2d>& outline, double h);
+
+// The collision shape of one convex piece of the hull mesh (hull axes): the hull of its points,
+// with polyhedral features (for the pre-test's faces) and a 2 cm margin.
+std::unique_ptr<btConvexHullShape> make_hull_piece_shape(
+    const std::vector<Eigen::Vector3d>& points);
 
 // A piece of the hull's compound shape as the pre-test sees it: unit normals of its faces (hull
 // axes) and, per normal, the piece's extent along it — the maximum over the very points GJK

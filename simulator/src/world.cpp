@@ -354,13 +354,7 @@ World::Impl::Impl(const SimOptions& o) : opt(o) {
 
   hull_shape = std::make_unique<btCompoundShape>();
   for (const auto& piece : mesh.convex_pieces) {
-    auto shape = std::make_unique<btConvexHullShape>();
-    for (const Vec3& p : piece)
-      shape->addPoint(bt(p), false);
-    shape->recalcLocalAabb();
-    shape->optimizeConvexHull();
-    shape->initializePolyhedralFeatures();
-    shape->setMargin(0.02);
+    std::unique_ptr<btConvexHullShape> shape = make_hull_piece_shape(piece);
     // The pre-test's planes: the polyhedron's face normals, each bounded by the points.
     auto faces = std::make_unique<HullPieceFaces>(make_hull_piece_faces(*shape));
     tag_hull_piece(*shape, *faces);

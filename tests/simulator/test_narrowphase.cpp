@@ -70,7 +70,7 @@ btTransform random_pose(std::mt19937& rng, const btVector3& origin, double tilt)
 }
 
 struct Agreement {
-  int pairs = 0, reported = 0;
+  int pairs = 0, kept = 0;  // pairs compared; contacts both kept
   double max_distance = 0.0, max_normal = 0.0, max_point = 0.0, max_point_normal = 0.0;
   int patches = 0;  // points more than 1 mm apart within the plane of contact
 };
@@ -98,7 +98,7 @@ void compare(const btConvexShape& a, const btTransform& T_a, const btConvexShape
   EXPECT_EQ(mine_kept, ref_kept) << "distance " << mine.distance << " against "
                                  << (ref.reported ? ref.c.distance : INFINITY);
   if (!ref_kept || !mine_kept) return;
-  ++g.reported;
+  ++g.kept;
   g.max_distance = std::max(g.max_distance, std::abs(mine.distance - ref.c.distance));
   g.max_normal = std::max(g.max_normal, (mine.normal_on_b - ref.c.normal_on_b).length());
   // Both points lie on the plane of contact; within it they may differ where the closest
@@ -156,16 +156,16 @@ void walk(const btConvexShape& a, const btTransform& T_a, const btConvexShape& b
 // points, each as right as the other: both must then lie on the plane of contact (1e-9 m), and
 // such patches must be rare (under 1 %) with the random tilts and yaws here.
 void expect_agreement(const Agreement& g, const char* what) {
-  EXPECT_GT(g.reported, 3000) << g.pairs << " " << what << " compared";
+  EXPECT_GT(g.kept, 3000) << g.pairs << " " << what << " compared";
   EXPECT_LT(g.max_distance, 1e-9);
   EXPECT_LT(g.max_normal, 1e-6);
   EXPECT_LT(g.max_point, 1e-9);
   EXPECT_LT(g.max_point_normal, 1e-9);
-  EXPECT_LT(g.patches, g.reported / 100);
+  EXPECT_LT(g.patches, g.kept / 100);
   std::printf(
       "%s %d, kept %d; max |Δdistance| %.2e m, |Δnormal| %.2e, |Δpoint| %.2e m (normal to the "
       "contact plane %.2e m; %d more than 1 mm apart in it)\n",
-      what, g.pairs, g.reported, g.max_distance, g.max_normal, g.max_point, g.max_point_normal,
+      what, g.pairs, g.kept, g.max_distance, g.max_normal, g.max_point, g.max_point_normal,
       g.patches);
 }
 
@@ -185,15 +185,8 @@ TEST(Narrowphase, WarmGjkReportsBulletsContactBetweenFloes) {
 TEST(Narrowphase, WarmGjkReportsBulletsContactBetweenHullPiecesAndFloes) {
   const HullMesh mesh = make_hull_mesh(oden_vessel(), HullParams{});
   std::vector<std::unique_ptr<btConvexHullShape>> pieces;
-  for (const auto& piece : mesh.convex_pieces) {
-    auto s = std::make_unique<btConvexHullShape>();
-    for (const Vec3& p : piece)
-      s->addPoint(btVector3(p.x(), p.y(), p.z()), false);
-    s->recalcLocalAabb();
-    s->optimizeConvexHull();
-    s->setMargin(0.02);  // as the simulator's hull pieces
-    pieces.push_back(std::move(s));
-  }
+  for (const auto& piece : mesh.convex_pieces)
+    pieces.push_back(make_hull_piece_shape(piece));  // the simulator's own hull pieces
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
   Agreement g;
@@ -208,9 +201,10 @@ TEST(Narrowphase, WarmGjkReportsBulletsContactBetweenHullPiecesAndFloes) {
   expect_agreement(g, "hull-piece–floe pairs");
 }
 
-// In the simulation: a floe struck head-on by the bow (as IceField.HeadOnFloe...) moves off with
-// the same momentum whichever GJK finds the contacts, to the agreement of the contacts above
-// amplified by 1000 steps of contact dynamics.
+// In the simulation: a floe struck head-on by the bow (as in
+// IceField.HeadOnFloeExchangesMomentumWithTheHull) moves off with the same momentum whichever GJK
+// finds the contacts, to the agreement of the contacts above amplified by 1000 steps of contact
+// dynamics.
 TEST(Narrowphase, WarmGjkGivesTheSameImpactInTheSimulation) {
   Vec3 p[2];
   Vec3 hull_v[2];
