@@ -31,7 +31,7 @@ target_link_libraries(iceload_sweep_results PUBLIC iceload::estimator iceload::r
   PRIVATE nlohmann_json::nlohmann_json)
 
 if(ICELOAD_BUILD_SIMULATOR)
-  iceload_scenarios_part(scoring scoring.cpp)
+  iceload_scenarios_part(scoring scoring.cpp budget.cpp)
   target_link_libraries(iceload_scoring PUBLIC iceload::estimator PRIVATE nlohmann_json::nlohmann_json)
   iceload_scenarios_part(format scenario.cpp)
   target_link_libraries(iceload_format PUBLIC iceload::scoring iceload::simulator)

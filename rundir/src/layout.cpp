@@ -38,10 +38,21 @@ const std::vector<std::string>& propulsion_columns() {
   return c;
 }
 
+const std::vector<std::string>& propulsion_shaft_columns() {
+  static const std::vector<std::string> c = {"torque_port", "torque_stbd", "power_port",
+                                             "power_stbd"};
+  return c;
+}
+
 const std::vector<std::string>& truth_motion_columns() {
   static const std::vector<std::string> c = {
       "t", "n", "e", "d",  "roll", "pitch", "yaw",    "u",      "v",     "w",
       "p", "q", "r", "ax", "ay",   "az",    "alphax", "alphay", "alphaz"};
+  return c;
+}
+
+const std::vector<std::string>& truth_rudder_columns() {
+  static const std::vector<std::string> c = {"rudder_X", "rudder_Y", "rudder_N"};
   return c;
 }
 

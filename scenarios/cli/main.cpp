@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   iceload::cli::add_simulate_command(app);
   iceload::cli::add_run_command(app);
   iceload::cli::add_score_command(app);
+  iceload::cli::add_budget_command(app);
   iceload::cli::add_sweep_command(app);
 #endif
   try {

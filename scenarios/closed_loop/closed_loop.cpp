@@ -34,9 +34,7 @@ ClosedLoopResult run_closed_loop(const Scenario& s, const fs::path& run_dir,
   r.simulation = sim::run_simulation(s.sim, run_dir, [&](double t, double duration) {
     if (cb.progress) cb.progress(t / duration);
   });
-  // The estimator is told `s.told`; the truth's own description goes beside the truth.
-  rundir::write_file_atomic(run_dir / rundir::kTruthVesselFile,
-                            vessel_to_toml(sim::told_vessel(s.sim)));
+  // The estimator is told `s.told`; the simulator wrote the truth's own description beside it.
   VesselParams told = s.told;
   if (s.calibration != CalibrationMethod::none) {
     // The paper's first step: align the IMUs from the log itself (§4.2.1).

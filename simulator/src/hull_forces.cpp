@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "iceload/estimator/load_models.hpp"
+#include "shared_model.hpp"
 
 namespace iceload::sim {
 
@@ -17,6 +17,14 @@ HullForceModel make_model(const SimOptions& opt) {
   m.mesh = make_hull_mesh(V, opt.hull);
   m.mass = mass_properties(V, opt.hull);
   m.hydrostatics = hydrostatics(m.mesh);
+  if (opt.truth.model == TruthModel::independent) {
+    // The truth's own ship, with its own added masses in surge, sway and yaw (MMG).
+    m.ship = make_ship_physics(opt, m.mesh);
+    const Vec3 a = mmg_added_masses(*m.ship);
+    m.mass.added_mass.x() = a.x();
+    m.mass.added_mass.y() = a.y();
+    m.mass.added_inertia.z() = a.z();
+  }
   const MassProperties& mp = m.mass;
   const Hydrostatics& hs = m.hydrostatics;
   Vec6 M_diag;  // M_RB + M_A
@@ -48,22 +56,54 @@ Vec6 HullForces::restoring(const HullState& s) const {
   return tau;
 }
 
-Vec6 HullForces::hydro(const HullState& s) const {
+namespace {
+
+// Fossen's C_A(ν) ν for a diagonal M_A (6.43)-(6.45), as the integrator applies it.
+Vec6 added_mass_coriolis(const MassProperties& mp, const Vec3& v, const Vec3& w) {
+  const Vec3 Av = mp.added_mass.cwiseProduct(v);
+  const Vec3 Aw = mp.added_inertia.cwiseProduct(w);
+  Vec6 c;
+  c << w.cross(Av), v.cross(Av) + w.cross(Aw);
+  return c;
+}
+
+}  // namespace
+
+Vec6 HullForces::hydro(const HullState& s, const Vec3& current_b) const {
   const HullForceModel& m = model_;
-  const Vec3& v = s.v_b;
+  const Vec3 v = s.v_b - current_b;  // through the water
   const Vec3& w = s.omega_b;
-  const double psi_dot = T_euler(s.euler).row(2).dot(w);
-  const Vec3 xyn = hydrodynamic_load(m.vessel, v.x(), v.y(), psi_dot);  // eq. (36)
+  Vec3 xyn;
+  if (m.ship) {
+    // MMG + Holtrop on the water-relative velocity; MMG's N_v holds the Munk moment, which the
+    // integrator's C_A(ν) ν also applies: it is given back here, (A22 − A11) u v.
+    xyn = m.ship->hull_force(v.x(), v.y(), w.z());
+    xyn.z() += (m.mass.added_mass.y() - m.mass.added_mass.x()) * v.x() * v.y();
+  } else {
+    const double psi_dot = T_euler(s.euler).row(2).dot(w);
+    xyn = shared_hull_force(m.vessel, v.x(), v.y(), psi_dot);  // eq. (36)
+  }
   Vec6 tau;
   tau << xyn.x(), xyn.y(), -m.c_heave * v.z() - m.c_heave_quad * std::abs(v.z()) * v.z(),
       -m.c_roll * w.x() - m.k_roll_quad * std::abs(w.x()) * w.x(), -m.c_pitch * w.y(), xyn.z();
+  if (current_b.squaredNorm() > 0.0) {
+    // The integrator applies M_A ν̇ + C_A(ν) ν; in a current the radiation load is
+    // M_A ν̇_r + C_A(ν_r) ν_r with ν̇_r = ν̇ + ω × ν_c (a current constant in NED).
+    tau -= added_mass_coriolis(m.mass, v, w) - added_mass_coriolis(m.mass, s.v_b, w);
+    tau.head<3>() -= m.mass.added_mass.cwiseProduct(w.cross(current_b));
+  }
   return tau;
 }
 
 Vec6 HullForces::wind(const Vec3& air_b) const {
-  const double speed = std::hypot(air_b.x(), air_b.y());
-  const double angle = std::atan2(-air_b.y(), -air_b.x());  // where it comes from, from the bow
-  const Vec3 xyn = wind_load(model_.vessel, speed, angle);  // eqs. (37)-(38)
+  Vec3 xyn;
+  if (model_.ship) {
+    xyn = model_.ship->wind_force(air_b);  // Blendermann (1994)
+  } else {
+    const double speed = std::hypot(air_b.x(), air_b.y());
+    const double angle = std::atan2(-air_b.y(), -air_b.x());  // where it comes from, from the bow
+    xyn = shared_wind_force(model_.vessel, speed, angle);     // eqs. (37)-(38)
+  }
   const double h = model_.wind_centre_height;
   Vec6 tau;
   tau << xyn.x(), xyn.y(), 0.0, h * xyn.y(), -h * xyn.x(), xyn.z();

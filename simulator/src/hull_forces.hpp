@@ -1,11 +1,15 @@
 // The loads of the hull's own state and of the air about it: hydrostatic restoring (pressure over
-// the wetted mesh plus gravity), the hydrodynamic load (eq. (36) in X, Y, N; linear and quadratic
-// damping in heave, roll and pitch) and the wind load (eqs. (37)-(38)). Stateless.
+// the wetted mesh plus gravity), the hydrodynamic load (surge, sway, yaw by the truth's model —
+// MMG + Holtrop, or eq. (36) with `[truth] model = "estimator"` —; linear and quadratic damping in
+// heave, roll and pitch) and the wind load (Blendermann, or eqs. (37)-(38)). Stateless.
 #pragma once
+
+#include <optional>
 
 #include "iceload/simulator/hull.hpp"
 #include "iceload/simulator/options.hpp"
 #include "iceload/simulator/state.hpp"
+#include "ship_physics.hpp"
 
 namespace iceload::sim {
 
@@ -14,10 +18,12 @@ struct HullForceModel {
   VesselParams vessel;
   double wind_centre_height = 0.0;  // m above CO
   HullMesh mesh;
-  MassProperties mass;
+  MassProperties
+      mass;  // added mass in surge, sway, yaw: the truth model's (MMG's when independent)
   Hydrostatics hydrostatics;
   double c_heave = 0.0, c_roll = 0.0, c_pitch = 0.0;  // linear damping, N s/m, N m s
   double c_heave_quad = 0.0, k_roll_quad = 0.0;       // quadratic drag, N s²/m², N m s²
+  std::optional<ShipPhysics> ship;                    // the independent truth (absent: estimator)
 };
 
 class HullForces {
@@ -25,9 +31,10 @@ class HullForces {
   explicit HullForces(const SimOptions& opt);
   // Hydrostatic pressure and gravity at the hull's pose, body axes about CO.
   Vec6 restoring(const HullState& s) const;
-  // Eq. (36) in X, Y, N; damping in Z, K, M.
-  Vec6 hydro(const HullState& s) const;
-  // Eqs. (37)-(38) on the air velocity relative to CO (body axes), with the roll and pitch moments
+  // The hydrodynamic load on the water-relative velocity (current_b: the current at the hull,
+  // body axes), with the added-mass terms of the current (Fossen 2021, §10.3) when it flows.
+  Vec6 hydro(const HullState& s, const Vec3& current_b) const;
+  // The wind load on the air velocity relative to CO (body axes), with the roll and pitch moments
   // of the wind-area centre height.
   Vec6 wind(const Vec3& air_b) const;
   const HullForceModel& model() const { return model_; }

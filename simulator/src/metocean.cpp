@@ -16,7 +16,16 @@ MetoceanModel make_model(const SimOptions& opt, double dt) {
   m.phi_dir = std::exp(-dt / m.wind.direction_time);
   m.q_speed = m.wind.gust_sigma * std::sqrt(1.0 - m.phi_speed * m.phi_speed);
   m.q_dir = m.wind.direction_sigma * std::sqrt(1.0 - m.phi_dir * m.phi_dir);
+  m.current = opt.truth.current;
+  m.dt = dt;
   return m;
+}
+
+Vec3 current_at(const CurrentParams& c, double t) {
+  if (c.speed == 0.0) return Vec3::Zero();
+  const double to =
+      c.direction_to + c.meander_amplitude * std::sin(2.0 * kPi * t / c.meander_period);
+  return c.speed * Vec3(std::cos(to), std::sin(to), 0.0);
 }
 
 }  // namespace
@@ -27,9 +36,17 @@ Metocean::Metocean(const SimOptions& opt, double dt)
     state_.gust = model_.wind.gust_sigma * rng_.normal();
     state_.dir_gust = model_.wind.direction_sigma * rng_.normal();
   }
+  state_.current_n = current_at(model_.current, 0.0);
 }
 
 void Metocean::advance() {
+  // current: the water moves on (midpoint rule over the substep)
+  if (model_.current.speed != 0.0) {
+    const double dt = model_.dt;
+    state_.water_offset_n += dt * current_at(model_.current, state_.t + 0.5 * dt);
+    state_.t += dt;
+    state_.current_n = current_at(model_.current, state_.t);
+  }
   if (!model_.gusts) return;
   state_.gust = model_.phi_speed * state_.gust + model_.q_speed * rng_.normal();
   state_.dir_gust = model_.phi_dir * state_.dir_gust + model_.q_dir * rng_.normal();

@@ -1,5 +1,7 @@
-// The metocean environment the hull moves in (wind, and later waves and current): the wind, whose
-// speed and direction fluctuate about their means as first-order Gauss–Markov processes (gusts).
+// The metocean environment the hull moves in (wind and current, later waves): the wind, whose
+// speed and direction fluctuate about their means as first-order Gauss–Markov processes (gusts),
+// and a uniform current with an optional slow meander of its direction. The water moves with
+// the current; the ice is carried in it (the contacts run in the water's frame, World).
 #pragma once
 
 #include "iceload/simulator/options.hpp"
@@ -14,21 +16,29 @@ struct MetoceanModel {
   bool gusts = true;                      // false: the mean wind (noise-free runs)
   double phi_speed = 0.0, q_speed = 0.0;  // x_{k+1} = φ x_k + q w_k, m/s
   double phi_dir = 0.0, q_dir = 0.0;      // rad
+  CurrentParams current;
+  double dt = 0.01;  // s, one substep
 };
 
 struct MetoceanState {
-  double gust = 0.0;      // m/s, added to the mean speed
-  double dir_gust = 0.0;  // rad, added to the mean direction
+  double gust = 0.0;                   // m/s, added to the mean speed
+  double dir_gust = 0.0;               // rad, added to the mean direction
+  double t = 0.0;                      // s, time of the current's phase
+  Vec3 current_n = Vec3::Zero();       // m/s, where the water goes, NED
+  Vec3 water_offset_n = Vec3::Zero();  // m, ∫ current dt: the water frame's origin, NED
 };
 
 class Metocean {
  public:
   // The gusts start from their stationary distribution (stream 1 of the run's seed).
   Metocean(const SimOptions& opt, double dt);
-  // One substep of the gusts.
+  // One substep of the gusts and of the current.
   void advance();
   // The true wind velocity, NED (where the air goes), m/s.
   Vec3 wind_n() const;
+  // The current (NED, m/s) and how far the water has moved since t = 0 (m), after the substep.
+  const Vec3& current_n() const { return state_.current_n; }
+  const Vec3& water_offset_n() const { return state_.water_offset_n; }
   const MetoceanModel& model() const { return model_; }
   const MetoceanState& state() const { return state_; }
 

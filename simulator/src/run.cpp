@@ -12,6 +12,8 @@
 #include "iceload/rundir/layout.hpp"
 #include "iceload/rundir/scene.hpp"
 #include "iceload/simulator/hull.hpp"
+#include "iceload/simulator/random.hpp"
+#include "ship_physics.hpp"
 
 namespace iceload::sim {
 
@@ -34,26 +36,59 @@ std::string mounting_toml(const SimOptions& o, const std::vector<Vec3>& mounting
 
 VesselParams told_vessel(const SimOptions& o) {
   VesselParams v = o.vessel;
-  // The roll model of the hull as simulated (the estimator's [seakeeping]): mass properties,
-  // GM_T of the mesh at rest, the damping and the load heights of HullParams.
   const MassProperties mp = mass_properties(v, o.hull);
   const Hydrostatics hs = hydrostatics(make_hull_mesh(v, o.hull));
   SeakeepingParams& k = v.seakeeping;
   k.present = true;
-  k.roll_inertia = mp.inertia.x();
-  k.pitch_inertia = mp.inertia.y();
-  k.added_inertia_roll = o.hull.added_inertia_roll;
-  k.added_inertia_pitch = o.hull.added_inertia_pitch;
-  k.gm_transverse = hs.gm_transverse;
-  k.roll_damping_ratio = o.hull.roll_damping_ratio;
-  k.roll_drag_coefficient = o.hull.roll_drag_coefficient;
-  k.shaft_depth = o.hull.shaft_depth;
+  k.gm_transverse = hs.gm_transverse;  // the stability booklet's GM_T (the hull's own)
+  k.shaft_depth = o.hull.shaft_depth;  // geometry of the drawings
   k.wind_centre_height = o.hull.wind_centre_height;
+  if (o.truth.model == TruthModel::estimator) {
+    // The roll model of the hull as simulated: its mass properties and damping.
+    k.roll_inertia = mp.inertia.x();
+    k.pitch_inertia = mp.inertia.y();
+    k.added_inertia_roll = o.hull.added_inertia_roll;
+    k.added_inertia_pitch = o.hull.added_inertia_pitch;
+    k.roll_damping_ratio = o.hull.roll_damping_ratio;
+    k.roll_drag_coefficient = o.hull.roll_drag_coefficient;
+  } else {
+    // What an operator has: the roll period of the IMO IS Code 2008 (Part A, 2.3.4),
+    // T = 2 C B / √GM, C = 0.373 + 0.023 B/d − 0.043 L_wl/100, for the roll inertia with added
+    // inertia, I (1 + a) = m g GM (T / 2π)² = m (C B)² g / π², split with a nominal a = 0.2;
+    // pitch k_yy = 0.25 L_oa with a nominal A55 = I_yy; a nominal linear roll damping of 10 % of
+    // critical and no quadratic term (docs/scenarios.md, "What the estimator is told").
+    const ShipParticulars& s = v.ship;
+    const double C = 0.373 + 0.023 * s.beam / s.draught - 0.043 * s.length_waterline / 100.0;
+    const double roll_total = s.mass * (C * s.beam) * (C * s.beam) * v.env.gravity / (kPi * kPi);
+    k.added_inertia_roll = 0.2;
+    k.roll_inertia = roll_total / (1.0 + k.added_inertia_roll);
+    const double kyy = 0.25 * s.length_overall;
+    k.pitch_inertia = s.mass * kyy * kyy;
+    k.added_inertia_pitch = 1.0;
+    k.roll_damping_ratio = 0.10;
+    k.roll_drag_coefficient = 0.0;
+    // The surveyed lever arms: the true ones plus the survey's error (stream 7 of the seed).
+    Rng survey(stream_seed(o.run.seed, 7));
+    const double sd = o.truth.survey_sigma;
+    auto surveyed = [&](Vec3& l) {
+      for (int i = 0; i < 3; ++i)
+        l[i] += sd * survey.normal();
+    };
+    for (ImuMount& m : v.imus)
+      surveyed(m.lever_arm_b);
+    surveyed(v.gnss.lever_arm_b);
+  }
   v.gnss.has_origin = true;
   v.gnss.origin_lat_deg = o.sensors.origin_lat;
   v.gnss.origin_lon_deg = o.sensors.origin_lon;
   v.gnss.origin_alt = o.sensors.origin_alt;
   return v;
+}
+
+VesselParams true_vessel(const SimOptions& o) {
+  SimOptions shared = o;
+  shared.truth.model = TruthModel::estimator;  // no survey error, the hull's own roll model
+  return told_vessel(shared);
 }
 
 RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
@@ -72,16 +107,27 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
   CsvWriter gnss(dir / rundir::kGnssFile, rundir::gnss_columns(), comment);
   CsvWriter heading(dir / rundir::kHeadingFile, rundir::heading_columns(), comment);
   CsvWriter wind(dir / rundir::kWindFile, rundir::wind_columns(), comment);
-  CsvWriter prop(dir / rundir::kPropulsionFile, rundir::propulsion_columns(), comment);
+  std::vector<std::string> prop_columns = rundir::propulsion_columns();
+  const bool shafts_logged = o.truth.model == TruthModel::independent;
+  if (shafts_logged) {
+    for (const std::string& c : rundir::propulsion_shaft_columns())
+      prop_columns.push_back(c);
+  }
+  CsvWriter prop(dir / rundir::kPropulsionFile, prop_columns, comment);
   // The truth rows are World::Samples' motion and loads, in the columns' order (checked by
   // tests/simulator/test_truth_columns.cpp against motion_columns() and load_columns()).
   CsvWriter motion(dir / rundir::kTruthMotionFile, rundir::truth_motion_columns(), comment);
-  CsvWriter loads(dir / rundir::kTruthLoadsFile, rundir::truth_load_columns(), comment);
+  std::vector<std::string> load_columns = rundir::truth_load_columns();
+  if (shafts_logged) {
+    for (const std::string& c : rundir::truth_rudder_columns())
+      load_columns.push_back(c);
+  }
+  CsvWriter loads(dir / rundir::kTruthLoadsFile, load_columns, comment);
 
   RunSummary sum;
   const long steps = std::lround(o.run.duration * o.run.physics_rate);
   const long progress_every = std::max(1L, std::lround(o.run.physics_rate));
-  std::array<double, 40> row{};
+  std::array<double, 48> row{};  // the widest: t, 37 loads, 3 rudder columns
   long truth_rows = 0;
   // The scene for the report (rundir/scene.hpp), at its own rate.
   std::optional<rundir::SceneRecorder> scene;
@@ -123,13 +169,16 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
     }
     if (s.propulsion_due) {
       std::copy(s.propulsion.begin(), s.propulsion.end(), row.begin() + 1);
-      prop.row(std::span<const double>(row.data(), 7));
+      std::copy(s.shaft.begin(), s.shaft.end(), row.begin() + 7);
+      prop.row(std::span<const double>(row.data(), shafts_logged ? 11 : 7));
     }
     if (s.truth_due) {
       std::copy(s.motion.begin(), s.motion.end(), row.begin() + 1);
       motion.row(std::span<const double>(row.data(), 1 + s.motion.size()));
       std::copy(s.loads.begin(), s.loads.end(), row.begin() + 1);
-      loads.row(std::span<const double>(row.data(), 1 + s.loads.size()));
+      std::copy(s.rudder.begin(), s.rudder.end(), row.begin() + 1 + s.loads.size());
+      loads.row(std::span<const double>(
+          row.data(), 1 + s.loads.size() + (shafts_logged ? s.rudder.size() : 0)));
       for (int d = 0; d < 6; ++d) {
         sum.mean_ice[d] += s.loads[d];
         sum.mean_hydro[d] += s.loads[6 + d];
@@ -153,6 +202,19 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
   vessel.write(vessel_to_toml(told_vessel(o)));
   rundir::AtomicFile mounting(dir / rundir::kImuMountingFile);
   mounting.write(mounting_toml(o, world.imu_mounting()));
+  // The truth's own description beside the truth: the ship as built and, with the independent
+  // truth, the physics it obeys.
+  rundir::AtomicFile truth_vessel(dir / rundir::kTruthVesselFile);
+  std::optional<rundir::AtomicFile> truth_ship;
+  if (o.truth.model == TruthModel::independent) {
+    truth_vessel.write(
+        "# The simulated ship as built: particulars, mass properties, lever arms as mounted. Its\n"
+        "# [hydrodynamics], [wind] and [propulsion] coefficients are the told nominal ones; the\n"
+        "# physics the truth obeys is truth/ship.toml.\n");
+    truth_ship.emplace(dir / rundir::kTruthShipFile);
+    truth_ship->write(ship_physics_toml(make_ship_physics(o, world.mesh()), o.truth));
+  }
+  truth_vessel.write(vessel_to_toml(true_vessel(o)));
   if (scene) scene->commit();
   for (auto& w : imu)
     w->commit();
@@ -164,6 +226,8 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
   loads.commit();
   vessel.commit();
   mounting.commit();
+  truth_vessel.commit();
+  if (truth_ship) truth_ship->commit();
   sum.simulated = world.time();
   sum.steps = steps;
   sum.field = world.field_stats();

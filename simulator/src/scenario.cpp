@@ -53,6 +53,13 @@ void read_autopilot(TomlTable& t, AutopilotParams& a) {
   t.read("heading_kp", a.heading_kp, 0.0, 100.0);
   t.read("heading_kd", a.heading_kd, 0.0, 1000.0);
   t.read("heading_ki", a.heading_ki, 0.0, 10.0);
+  read_deg(t, "zigzag_rudder", a.zigzag_rudder, 0.0, 70.0);
+  read_deg(t, "zigzag_heading", a.zigzag_heading, 0.0, 90.0);
+  t.read("zigzag_start", a.zigzag_start, 0.0, 1.0e6);
+  if ((a.zigzag_rudder > 0.0) != (a.zigzag_heading > 0.0)) {
+    t.fail(a.zigzag_rudder > 0.0 ? "zigzag_heading" : "zigzag_rudder",
+           "a zig-zag trial needs both zigzag_rudder and zigzag_heading");
+  }
   if (t.has("command")) {
     a.speed.clear();
     a.heading.clear();
@@ -184,6 +191,7 @@ void read_sensors(TomlTable& t, SensorParams& s, double physics_rate) {
   t.read_vec3("anemometer_lever_arm", s.anemometer_lever_arm_b);
   t.read("propulsion_rate", s.propulsion_rate, 0.01, 100.0);
   t.read("rpm_sigma", s.rpm_sigma, 0.0, 100.0);
+  t.read("torque_sigma", s.torque_sigma, 0.0, 0.5);
   t.read("pd_sigma", s.pd_sigma, 0.0, 1.0);
   read_deg(t, "rudder_sigma", s.rudder_sigma, 0.0, 10.0);
   for (const auto& [key, rate] : {std::pair<const char*, double>{"imu_rate", s.imu_rate},
@@ -214,6 +222,72 @@ void read_hull(TomlTable& t, HullParams& h) {
   t.finish();
 }
 
+// [truth]: which physics the simulated ship obeys, and the independent model's parameters.
+void read_truth(TomlTable& t, TruthParams& p) {
+  std::string model = p.model == TruthModel::independent ? "independent" : "estimator";
+  t.read("model", model);
+  if (model == "independent") {
+    p.model = TruthModel::independent;
+  } else if (model == "estimator") {
+    p.model = TruthModel::estimator;
+  } else {
+    t.fail("model", fmt::format("unknown truth model '{}' (known: independent, estimator)", model));
+  }
+  t.read("survey_sigma", p.survey_sigma, 0.0, 5.0);
+
+  TomlTable hull = t.table("hull");
+  std::string linear =
+      p.hull.linear_derivatives == MmgLinearDerivatives::kijima_1990 ? "kijima" : "clarke";
+  hull.read("linear_derivatives", linear);
+  if (linear == "kijima") {
+    p.hull.linear_derivatives = MmgLinearDerivatives::kijima_1990;
+  } else if (linear == "clarke") {
+    p.hull.linear_derivatives = MmgLinearDerivatives::clarke_1983;
+  } else {
+    hull.fail("linear_derivatives",
+              fmt::format("unknown regression '{}' (known: kijima, clarke)", linear));
+  }
+  hull.read("nonlinear_min_length_beam", p.hull.nonlinear_min_length_beam, 0.0, 10.0);
+  hull.read("resistance_factor", p.hull.resistance_factor, 0.1, 10.0);
+  hull.finish();
+
+  TomlTable prop = t.table("propulsion");
+  auto read_optional = [&](std::string_view key, std::optional<double>& v, double lo, double hi) {
+    if (!prop.has(key)) return;
+    double x = 0.0;
+    prop.read(key, x, lo, hi);
+    v = x;
+  };
+  read_optional("wake_fraction", p.propulsion.wake_fraction, 0.0, 0.6);
+  read_optional("thrust_deduction", p.propulsion.thrust_deduction, 0.0, 0.5);
+  prop.read("thrust_deduction_loading", p.propulsion.thrust_deduction_loading, 0.0, 1.0);
+  prop.read("rudder_span", p.propulsion.rudder_span, 0.5, 30.0);
+  prop.read("astern_thrust_factor", p.propulsion.astern_thrust_factor, 0.1, 1.0);
+  prop.read("astern_torque_factor", p.propulsion.astern_torque_factor, 0.1, 1.5);
+  prop.finish();
+
+  TomlTable wind = t.table("wind");
+  BlendermannParams& b = p.wind;
+  wind.read("frontal_area", b.frontal_area_m2, 1.0, 1e5);
+  wind.read("lateral_area", b.lateral_area_m2, 1.0, 1e5);
+  wind.read("length", b.length_m, 1.0, 1000.0);
+  wind.read("centroid_forward", b.centroid_forward_m, -500.0, 500.0);
+  wind.read("cd_t", b.cd_t, 0.1, 2.0);
+  wind.read("cd_l_af_head", b.cd_l_af_head, 0.1, 2.0);
+  wind.read("cd_l_af_stern", b.cd_l_af_stern, 0.1, 2.0);
+  wind.read("delta", b.delta, 0.0, 1.0);
+  wind.read("kappa", b.kappa, 0.0, 5.0);
+  wind.finish();
+
+  TomlTable cur = t.table("current");
+  cur.read("speed", p.current.speed, 0.0, 5.0);
+  read_deg(cur, "direction_to", p.current.direction_to, -360.0, 360.0);
+  read_deg(cur, "meander_amplitude", p.current.meander_amplitude, 0.0, 180.0);
+  cur.read("meander_period", p.current.meander_period, 10.0, 1e7);
+  cur.finish();
+  t.finish();
+}
+
 }  // namespace
 
 void read_scenario_tables(TomlTable& root, SimOptions& o) {
@@ -229,6 +303,8 @@ void read_scenario_tables(TomlTable& root, SimOptions& o) {
   read_sensors(sensors, o.sensors, o.run.physics_rate);
   TomlTable hull = root.table("hull");
   read_hull(hull, o.hull);
+  TomlTable truth = root.table("truth");
+  read_truth(truth, o.truth);
   TomlTable solver = root.table("solver");
   solver.read("contact_rate", o.solver.contact_rate, 10.0, 2000.0);
   solver.read("iterations", o.solver.iterations, 1, 100);

@@ -126,6 +126,7 @@ SensorSuite::SensorSuite(const SensorParams& params, const VesselParams& vessel,
   state_.heading_rng = Rng(stream_seed(seed, 3));
   state_.anemometer_rng = Rng(stream_seed(seed, 4));
   state_.propulsion_rng = Rng(stream_seed(seed, 5));
+  state_.torque_rng = Rng(stream_seed(seed, 8));
   const ImuGrade grade = params.noise_free ? ImuGrade::ideal() : params.imu;
   for (size_t i = 0; i < model_.mounting.size(); ++i) {
     state_.imu_error.emplace_back(grade, params.imu_rate, stream_seed(seed, 100 + i));
@@ -216,6 +217,16 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
                       act.pd[1] + nz(sp.pd_sigma),
                       (act.rudder[0] + nz(sp.rudder_sigma)) * kRadToDeg,
                       (act.rudder[1] + nz(sp.rudder_sigma)) * kRadToDeg};
+    // shaft torque and power, as torque meters log them (their own noise stream)
+    if (in.shaft_torque) {
+      out.shaft_logged = true;
+      for (size_t i = 0; i < 2; ++i) {
+        const double e = nf ? 0.0 : sp.torque_sigma * st.torque_rng.normal();
+        const double Q = (*in.shaft_torque)[i] * (1.0 + e);
+        out.shaft[i] = Q;
+        out.shaft[2 + i] = 2.0 * kPi * act.rpm[i] / 60.0 * Q;
+      }
+    }
   }
 }
 

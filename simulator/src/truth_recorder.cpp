@@ -13,6 +13,7 @@ void TruthRecorder::record(long n, const HullState& s, const Vec3& a_b, const Ve
   S.loads.wind += loads.wind;
   S.loads.restoring += loads.restoring;
   S.loads.added_mass += loads.added_mass;
+  S.loads.rudder += loads.rudder;
   S.contacts += loads.contacts;
   ++S.count;
   if (n % every_ != 0) return;
@@ -29,6 +30,8 @@ void TruthRecorder::record(long n, const HullState& s, const Vec3& a_b, const Ve
       out.loads[c++] = (*v)[d] * inv;
   }
   out.loads[c] = S.contacts * inv;
+  const Vec3 rudder = S.loads.rudder * inv;
+  out.rudder = {rudder.x(), rudder.y(), rudder.z()};
   S = TruthSums{};
 }
 

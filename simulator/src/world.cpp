@@ -41,6 +41,17 @@ struct World::Impl {
   HullAcceleration accel;  // of the last substep
   Samples out;             // what became due in the last substep
 
+  // The ice floats in the water, which moves with the current: Bullet and the field work in the
+  // water's frame (origin at water_offset_n, moving at current_n; treated as inertial: the
+  // meander's acceleration is neglected on the floes), so floes at rest there drift over ground.
+  HullState in_water_frame(const HullState& s) const {
+    HullState w = s;
+    w.p_n -= metocean.water_offset_n();
+    w.v_n -= metocean.current_n();
+    w.v_b = w.R_nb.transpose() * w.v_n;
+    return w;
+  }
+
   explicit Impl(const SimOptions& o)
       : opt(o),
         hull_forces(checked(opt)),
@@ -48,7 +59,7 @@ struct World::Impl {
         integrator(hull_forces.model().mass, schedule.dt),
         sensors(opt.sensors, opt.vessel, schedule.sensors, opt.run.seed),
         metocean(opt, schedule.dt),
-        propulsion(opt, schedule.dt, schedule.control_every),
+        propulsion(opt, hull_forces.model().ship, schedule.dt, schedule.control_every),
         contacts(opt, hull_forces.model().mesh, schedule.dt, schedule.contact_every),
         field(opt, schedule.field_every * schedule.dt),
         truth(schedule.truth_every),
@@ -57,7 +68,7 @@ struct World::Impl {
   }
   // The field follows the ship: floes out, then tiles in.
   void stream_field() {
-    const FieldChanges changes = field.update(hull, contacts.floe_motions());
+    const FieldChanges changes = field.update(in_water_frame(hull), contacts.floe_motions());
     for (size_t i : changes.retire)
       contacts.retire(i);
     for (const FloeSpec& f : changes.spawn)
@@ -73,16 +84,20 @@ void World::step() {
   const double t = time();
   // actuators: the autopilot when due, the rate-limited shafts, pitches and rudders
   w.propulsion.control(w.k, t, w.hull);
-  // metocean: the gusts
+  // metocean: the gusts and the current
+  const Vec3 current_b = w.hull.R_nb.transpose() * w.metocean.current_n();
+  const HullState hull_in_water = w.in_water_frame(w.hull);  // at t, before the water moves on
   w.metocean.advance();
   const Vec3 wind_n = w.metocean.wind_n();
-  // forces: the loads of the hull's own state, the propellers and the wind
+  // forces: the loads of the hull's own state, the propellers and the wind, on the water- and
+  // air-relative velocities
   w.loads.restoring = w.hull_forces.restoring(w.hull);
-  w.loads.hydro = w.hull_forces.hydro(w.hull);
-  w.loads.prop = w.propulsion.load(w.hull);
+  w.loads.hydro = w.hull_forces.hydro(w.hull, current_b);
+  w.loads.prop = w.propulsion.load(w.hull, current_b);
+  w.loads.rudder = w.propulsion.state().rudder_xyn;
   w.loads.wind = w.hull_forces.wind(relative_wind_b(w.hull, wind_n, Vec3::Zero()));
-  // contacts: floe loads, Bullet substep with the hull at our state, hull impulses
-  const ContactLoad ice = w.contacts.step(w.k, w.hull);
+  // contacts: floe loads, Bullet substep with the hull at our state (in the water's frame)
+  const ContactLoad ice = w.contacts.step(w.k, hull_in_water);
   w.loads.ice = ice.tau_b;
   w.loads.contacts = ice.contacts;
   // integrate: the hull's 6-DoF equations with every load
@@ -91,10 +106,13 @@ void World::step() {
   // sensors: what the ship logs, at the new state
   const Vec3 air_anemometer_b =
       relative_wind_b(w.hull, wind_n, w.opt.sensors.anemometer_lever_arm_b);
+  const PropulsionControlState& pc = w.propulsion.state();
+  const std::array<double, 2> torque{pc.shafts[0].torque_nm, pc.shafts[1].torque_nm};
   w.out = Samples{};
-  w.sensors.sample(
-      w.k + 1, {w.hull, w.accel.a_b, w.accel.alpha_b, w.propulsion.actuators(), air_anemometer_b},
-      w.out);
+  w.sensors.sample(w.k + 1,
+                   {w.hull, w.accel.a_b, w.accel.alpha_b, w.propulsion.actuators(),
+                    air_anemometer_b, pc.has_shafts ? &torque : nullptr},
+                   w.out);
   // truth: what only the simulation knows, over the same intervals
   w.truth.record(w.k + 1, w.hull, w.accel.a_b, w.accel.alpha_b, w.loads, w.out);
   ++w.k;
@@ -158,12 +176,22 @@ FieldStats World::field_stats() const {
   return st;
 }
 
+// The floes live in the water's frame (Impl::in_water_frame); the World speaks NED.
 void World::add_floe(const FloeSpec& floe, const Vec3& velocity_n, double depth_offset) {
-  impl_->contacts.spawn(floe, velocity_n, true, depth_offset);
+  const Metocean& m = impl_->metocean;
+  FloeSpec in_water = floe;
+  in_water.centre_ne -= m.water_offset_n().head<2>();
+  impl_->contacts.spawn(in_water, velocity_n - m.current_n(), true, depth_offset);
 }
 
 void World::for_each_floe(const std::function<void(const FloeView&)>& visit) const {
-  impl_->contacts.for_each_floe(visit);
+  const Vec3& offset = impl_->metocean.water_offset_n();
+  if (impl_->opt.truth.current.speed == 0.0) return impl_->contacts.for_each_floe(visit);
+  impl_->contacts.for_each_floe([&](const FloeView& f) {
+    FloeView over_ground = f;
+    over_ground.c_n += offset;
+    visit(over_ground);
+  });
 }
 
 Vec3 World::floe_momentum() const {
@@ -173,14 +201,14 @@ Vec3 World::floe_momentum() const {
 std::vector<Vec3> World::floe_positions() const {
   std::vector<Vec3> out;
   for (const FloeMotion& f : impl_->contacts.floe_motions())
-    out.push_back(f.c_n);
+    out.push_back(f.c_n + impl_->metocean.water_offset_n());
   return out;
 }
 
 std::vector<Vec3> World::floe_velocities() const {
   std::vector<Vec3> out;
   for (const FloeMotion& f : impl_->contacts.floe_motions())
-    out.push_back(f.v_n);
+    out.push_back(f.v_n + impl_->metocean.current_n());
   return out;
 }
 

@@ -3,9 +3,17 @@
 // when the test was written (given beside it) with a margin, so that a change that makes the
 // estimate worse fails and an improvement shows up as a new measurement. Deterministic: fixed
 // seeds.
+//
+// Two truths. The `ClosedLoop` tests run with `[truth] model = "estimator"`: the simulated ship
+// obeys the estimator's own told models, so they measure the sensing and kinematics part of the
+// error alone (their outputs are those of the testbed before it had an independent truth, byte
+// for byte). The `ClosedLoopIndependentTruth` tests run the library as it is, with the
+// simulator's own ship (MMG, Holtrop, ducted propellers, Blendermann), where the told model's
+// error dominates (docs/accuracy.md).
 #include <gtest/gtest.h>
 
 #include "iceload/estimator/run_log.hpp"
+#include "iceload/scenarios/budget.hpp"
 #include "iceload/scenarios/closed_loop.hpp"
 #include "support/cli.hpp"
 
@@ -14,10 +22,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Scores run_library(const std::string& name, fs::path* dir_out = nullptr, uint64_t seed = 0) {
-  Scenario s =
-      parse_scenario(fs::path(ICELOAD_SOURCE_DIR) / "scenarios/library" / (name + ".toml"));
-  if (seed != 0) s.sim.run.seed = seed;  // 0: the scenario's own
+// The scenario's told vessel depends on the truth model (the survey error, [seakeeping]): the
+// scenario is parsed again with the model's [truth] table.
+Scenario library_scenario(const std::string& name, sim::TruthModel model, uint64_t seed) {
+  const fs::path file = fs::path(ICELOAD_SOURCE_DIR) / "scenarios/library" / (name + ".toml");
+  std::string text = test::read_file(file);
+  if (seed != 0) {  // 0: the scenario's own (its [run] has the one `seed = ` line)
+    const size_t at = text.find("\nseed = ");
+    if (at == std::string::npos) throw std::runtime_error(name + ": no seed line");
+    text.replace(at, text.find('\n', at + 1) - at, "\nseed = " + std::to_string(seed));
+  }
+  if (model == sim::TruthModel::estimator) text += "\n[truth]\nmodel = \"estimator\"\n";
+  return parse_scenario_text(text, file.string(), file.parent_path());
+}
+
+Scores run_library(const std::string& name, fs::path* dir_out = nullptr, uint64_t seed = 0,
+                   sim::TruthModel model = sim::TruthModel::estimator) {
+  const Scenario s = library_scenario(name, model, seed);
   const fs::path dir = test::fresh_dir(name);
   const ClosedLoopResult r = run_closed_loop(s, dir);
   std::printf("%s", format_scores(r.scores).c_str());
@@ -45,8 +66,7 @@ const BandScore& band(const DofScore& d, double hz) {
 
 // The aided pipeline (causal, or smoothed) on a run directory the closed loop has made.
 Scores rescore_with_aided(const fs::path& dir, const std::string& scenario, bool smooth) {
-  const Scenario s =
-      parse_scenario(fs::path(ICELOAD_SOURCE_DIR) / "scenarios/library" / (scenario + ".toml"));
+  const Scenario s = library_scenario(scenario, sim::TruthModel::estimator, 0);  // options only
   EstimateRequest request;
   request.pipeline = PipelineKind::aided;
   request.options = s.estimator;
@@ -163,21 +183,112 @@ TEST(ClosedLoop, IceEdgeShort) {
   EXPECT_GT(band(dof(s, "Y"), 0.2).corr, 0.7);
 }
 
+// The independent truth (the library as it is). The bounds are the measured values over four
+// seeds (the scenario's and 101–103), each bound the four runs' mean ± 3 standard deviations of
+// a single run, widened to whole percent: the fixed seed's value is deterministic, the spread
+// says how far a change that only moves the realisation may move it. The error budget
+// (scoring/budget.hpp) splits each error into the told model's part, evaluated on the true
+// motion, and the estimation part; the latter is held to the shared-model tests' bounds above.
+ErrorBudget budget_of(const fs::path& dir, const std::string& estimate, double skip) {
+  const ErrorBudget b =
+      error_budget(dir, parse_vessel_toml(dir / "vessel.toml"), dir / estimate, skip);
+  std::printf("%s", format_budget(b).c_str());
+  return b;
+}
+
+TEST(ClosedLoopIndependentTruth, OpenWaterFalseAlarmIsTheToldModelsError) {
+  // No ice: every estimated ice load is error. Measured X: paper −113.4 kN, aided −106.6 kN,
+  // smoothed −116.8 kN (seeds 101–103: −109…−124, −120…−142, −116…−119); the told model's part
+  // is
+  // −124 kN at 6 m/s (its resistance 524 kN against Holtrop's 243 kN: +281 kN; its open B-series
+  // thrust at the logged pitch against the ducted Ka 4-70's: −430 kN; the rudders +26 kN). What
+  // is left is the estimation part: paper +10.9 kN (seeds 101–103: 7.8, 15.3, 1.5; mean 8.9, sd
+  // 5.8), smoothed +7.5 kN (8.1, 8.4, 6.0; mean 7.5, sd 1.1) — with the shared model 2.4 and
+  // 1.1 kN. Bounds: mean + 3 sd, 26 and 11 kN.
+  fs::path dir;
+  const Scores s = run_library("open_water_calm_short", &dir, 0, sim::TruthModel::independent);
+  const double skip = 60.0;
+  const ErrorBudget b = budget_of(dir, "estimate.csv", skip);
+  const double model_x = b.term("model").mean[0];
+  EXPECT_LT(model_x, -110e3);  // the finding: −124.3 kN (seeds: −125.8, −124.6, −125.0)
+  EXPECT_GT(model_x, -140e3);
+  EXPECT_LT(std::abs(b.term("estimation").mean[0]), 26e3);
+  EXPECT_NEAR(b.term("total").mean[0], dof(s, "X").mean_est, 1.0);  // the budget adds up
+  const Scores sm = rescore_with_aided(dir, "open_water_calm_short", true);
+  const ErrorBudget bs = budget_of(dir, "estimate.csv", skip);
+  EXPECT_LT(std::abs(bs.term("estimation").mean[0]), 11e3);
+  EXPECT_NEAR(bs.term("total").mean[0], dof(sm, "X").mean_est, 1.0);
+  fs::remove_all(dir);
+}
+
+TEST(ClosedLoopIndependentTruth, OdenMarginalIceZoneShort) {
+  // Measured, scenario seed (seeds 101–103): mean surge error paper −31.1 % (−29.0, −31.0,
+  // −30.6), aided −13.1 % (−10.5, −12.8, −12.0), smoothed −11.5 % (−11.4, −12.0, −10.6) — with
+  // the shared model −18.8 %, −2.5 %, −0.8 %; 0.2 Hz surge correlation 0.380 / 0.896 / 0.925
+  // (0.400 / 0.869 / 0.907, 0.297 / 0.774 / 0.848, 0.272 / 0.870 / 0.884). The budget: the told
+  // model −85.5 kN in the mean (hydro +258, thrust −372, rudder +30 kN), the smoothed estimation
+  // part −3.0 kN (0.4 % of the −770 kN true).
+  fs::path dir;
+  const Scores s = run_library("oden_miz_short", &dir, 0, sim::TruthModel::independent);
+  const DofScore& x = dof(s, "X");
+  EXPECT_LT(x.mean_true, -400e3);
+  EXPECT_GT(x.mean_rel_error, -0.34);  // mean −30.4 %, sd 0.97: [−33.3, −27.5]
+  EXPECT_LT(x.mean_rel_error, -0.27);
+  EXPECT_GT(band(x, 0.2).corr, 0.15);  // mean 0.337, sd 0.062
+  const Scores a = rescore_with_aided(dir, "oden_miz_short", false);
+  EXPECT_GT(dof(a, "X").mean_rel_error, -0.16);  // mean −12.1 %, sd 1.16: [−15.6, −8.6]
+  EXPECT_LT(dof(a, "X").mean_rel_error, -0.08);
+  EXPECT_GT(band(dof(a, "X"), 0.2).corr, 0.69);  // mean 0.852, sd 0.054
+  const Scores sm = rescore_with_aided(dir, "oden_miz_short", true);
+  EXPECT_GT(dof(sm, "X").mean_rel_error, -0.14);  // mean −11.4 %, sd 0.58: [−13.1, −9.6]
+  EXPECT_LT(dof(sm, "X").mean_rel_error, -0.09);
+  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.79);  // mean 0.891, sd 0.033
+  // Sensing alone still meets the 2 % on the smoothed mean: the model is the error.
+  const ErrorBudget b = budget_of(dir, "estimate.csv", s.skip);
+  EXPECT_LT(std::abs(b.term("estimation").mean[0]), 0.02 * std::abs(x.mean_true));
+  EXPECT_LT(b.term("model").mean[0], -0.05 * std::abs(x.mean_true));
+  fs::remove_all(dir);
+}
+
+TEST(ClosedLoopIndependentTruth, IceEdgeShort) {
+  // Measured, scenario seed (101–103): mean surge error paper −33.8 % (−33.4, −34.4, −30.9),
+  // aided −28.4 % (−21.5, −26.3, −22.4), smoothed −23.0 % (−21.7, −23.2, −20.8); with the
+  // shared model the paper pipeline's was −10.5 %. 0.2 Hz surge correlation 0.763 / 0.934 /
+  // 0.995 (paper 0.708, 0.704, 0.742).
+  fs::path dir;
+  const Scores s = run_library("ice_edge_short", &dir, 0, sim::TruthModel::independent);
+  const DofScore& x = dof(s, "X");
+  EXPECT_LT(x.mean_true, -300e3);
+  EXPECT_GT(x.mean_rel_error, -0.38);  // mean −33.1 %, sd 1.5: [−37.6, −28.6]
+  EXPECT_LT(x.mean_rel_error, -0.28);
+  EXPECT_GT(band(x, 0.2).corr, 0.6);  // mean 0.729, sd 0.028
+  const Scores sm = rescore_with_aided(dir, "ice_edge_short", true);
+  EXPECT_GT(dof(sm, "X").mean_rel_error, -0.26);  // mean −22.2 %, sd 1.1: [−25.5, −18.9]
+  EXPECT_LT(dof(sm, "X").mean_rel_error, -0.18);
+  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.95);  // 0.990–0.995
+  fs::remove_all(dir);
+}
+
 TEST(ClosedLoop, RunDirectoryIsCompleteAndDeterministic) {
   fs::path dir;
-  run_library("open_water_calm_short", &dir);
+  const auto independent = sim::TruthModel::independent;
+  run_library("open_water_calm_short", &dir, 0, independent);
   for (const char* f : {"sensors/imu1.csv", "sensors/gnss.csv", "vessel.toml", "truth/motion.csv",
-                        "truth/loads.csv", "truth/vessel.toml", "estimate.csv", "metrics.json"}) {
+                        "truth/loads.csv", "truth/vessel.toml", "truth/ship.toml", "estimate.csv",
+                        "metrics.json"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
   const std::string estimate = test::read_file(dir / "estimate.csv");
   const std::string metrics = test::read_file(dir / "metrics.json");
   const std::string truth = test::read_file(dir / "truth/loads.csv");
   fs::path again;
-  run_library("open_water_calm_short", &again);
+  run_library("open_water_calm_short", &again, 0, independent);
   EXPECT_EQ(estimate, test::read_file(again / "estimate.csv"));
   EXPECT_EQ(metrics, test::read_file(again / "metrics.json"));
   EXPECT_EQ(truth, test::read_file(again / "truth/loads.csv"));
+  EXPECT_EQ(test::read_file(dir / "vessel.toml"), test::read_file(again / "vessel.toml"));
+  EXPECT_EQ(test::read_file(dir / "sensors/propulsion.csv"),
+            test::read_file(again / "sensors/propulsion.csv"));
   fs::remove_all(dir);
   fs::remove_all(again);
 }

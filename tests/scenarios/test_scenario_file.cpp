@@ -66,7 +66,41 @@ lever_arm = [30, 3, -3]
                                          "v.toml");
   EXPECT_EQ(s.sim.vessel.ship.mass, 12.0e6);
   EXPECT_EQ(s.sim.vessel.imus[0].lever_arm_b, Vec3(10, 0, 0));
-  EXPECT_EQ(s.told.imus[3].lever_arm_b, Vec3(30, 3, -3));  // the estimator is told the layout
+  // The estimator is told the layout as surveyed: the true lever arms plus N(0, 5 cm²) per axis
+  // (every one of the 15 draws within 5σ = 25 cm, and no lever arm told exactly).
+  for (size_t i = 0; i < 4; ++i) {
+    const Vec3 e = s.told.imus[i].lever_arm_b - s.sim.vessel.imus[i].lever_arm_b;
+    EXPECT_LT(e.cwiseAbs().maxCoeff(), 0.25) << i;
+    EXPECT_GT(e.norm(), 0.0) << i;
+  }
+  EXPECT_LT((s.told.gnss.lever_arm_b - s.sim.vessel.gnss.lever_arm_b).cwiseAbs().maxCoeff(), 0.25);
+}
+
+TEST(ScenarioFile, TheSharedTruthModelTellsTheTrueLayoutAndTheSurveyErrorIsSeeded) {
+  const std::string layout = R"(
+[[vessel.imu]]
+file = "sensors/imu1.csv"
+lever_arm = [10, 0, 0]
+[[vessel.imu]]
+file = "sensors/imu2.csv"
+lever_arm = [-10, 5, 2]
+[[vessel.imu]]
+file = "sensors/imu3.csv"
+lever_arm = [0, -8, 4]
+)";
+  const Scenario shared =
+      parse_scenario_text(layout + "[truth]\nmodel = \"estimator\"\n", "v.toml");
+  EXPECT_EQ(shared.told.imus[1].lever_arm_b, Vec3(-10, 5, 2));
+  EXPECT_EQ(shared.told.gnss.lever_arm_b, shared.sim.vessel.gnss.lever_arm_b);
+  // The same seed gives the same survey, another seed another one.
+  const Scenario a = parse_scenario_text(layout + "[run]\nseed = 4\n", "v.toml");
+  const Scenario b = parse_scenario_text(layout + "[run]\nseed = 4\n", "v.toml");
+  const Scenario c = parse_scenario_text(layout + "[run]\nseed = 5\n", "v.toml");
+  EXPECT_EQ(a.told.imus[2].lever_arm_b, b.told.imus[2].lever_arm_b);
+  EXPECT_NE(a.told.imus[2].lever_arm_b, c.told.imus[2].lever_arm_b);
+  // No survey error: the true layout.
+  const Scenario exact = parse_scenario_text(layout + "[truth]\nsurvey_sigma = 0.0\n", "v.toml");
+  EXPECT_EQ(exact.told.imus[0].lever_arm_b, Vec3(10, 0, 0));
 }
 
 TEST(ScenarioFile, ErrorsNameLineAndKey) {

@@ -6,6 +6,7 @@
 #include "iceload/estimator/bseries.hpp"
 #include "iceload/simulator/run.hpp"
 #include "sim_support.hpp"
+#include "simulator/src/hull_forces.hpp"
 
 namespace iceload::sim {
 namespace {
@@ -70,7 +71,8 @@ TEST(Dynamics, TruthFileObeysNewtonRowByRow) {
   std::filesystem::remove_all(dir);
 }
 
-// The speed at which the propellers at a given pitch balance eq. (36) in surge.
+// The speed at which the propellers at a given pitch balance eq. (36) in surge (the truth is
+// the estimator's model).
 double balance_speed(const VesselParams& v, const PropulsionState& act) {
   double lo = 0.1, hi = 15.0;
   for (int it = 0; it < 80; ++it) {
@@ -83,18 +85,40 @@ double balance_speed(const VesselParams& v, const PropulsionState& act) {
   return 0.5 * (lo + hi);
 }
 
+// The same with the independent truth: ducted propellers with Holtrop's w and the loading-
+// dependent t, Holtrop's resistance, Blendermann's head wind of the ship's own speed.
+double balance_speed(const ShipPhysics& ship, const PropulsionState& act) {
+  double lo = 0.1, hi = 15.0;
+  for (int it = 0; it < 80; ++it) {
+    const double u = 0.5 * (lo + hi);
+    const double X = ship.propulsion_force(act, u, 0.0, 0.0).xyn.x() +
+                     ship.hull_force(u, 0.0, 0.0).x() + ship.wind_force(Vec3(-u, 0.0, 0.0)).x();
+    (X > 0.0 ? lo : hi) = u;
+  }
+  return 0.5 * (lo + hi);
+}
+
 TEST(Dynamics, OpenWaterSteadySpeedBalancesThrustAndResistance) {
-  SimOptions o = test::calm_options(4.0);
-  o.autopilot.speed = {{0.0, 6.0}};
-  World w(o);
-  for (int k = 0; k < 30000; ++k)
-    w.step();  // 300 s: ≫ the 25 s closed-loop time constant
-  const double u = w.hull().v_b.x();
-  EXPECT_NEAR(u, 6.0, 0.06);  // the autopilot holds the commanded speed (1 %)
-  // Independent of the controller: at the final pitch, thrust equals resistance at this speed.
-  EXPECT_NEAR(u, balance_speed(o.vessel, w.actuators()), 0.01 * u);
-  const LoadSet& L = w.loads();
-  EXPECT_NEAR(L.prop[0], -(L.hydro[0] + L.wind[0]), 0.01 * L.prop[0]);
+  for (const TruthModel model : {TruthModel::independent, TruthModel::estimator}) {
+    SimOptions o = test::calm_options(4.0);
+    o.autopilot.speed = {{0.0, 6.0}};
+    o.truth.model = model;
+    World w(o);
+    for (int k = 0; k < 30000; ++k)
+      w.step();  // 300 s: ≫ the 25 s closed-loop time constant
+    const double u = w.hull().v_b.x();
+    EXPECT_NEAR(u, 6.0, 0.06);  // the autopilot holds the commanded speed (1 %)
+    // Independent of the controller: at the final pitch, thrust equals resistance at this speed
+    // (1 %: the residual acceleration after 300 s).
+    if (model == TruthModel::estimator) {
+      EXPECT_NEAR(u, balance_speed(o.vessel, w.actuators()), 0.01 * u);
+    } else {
+      const HullForces forces(o);
+      EXPECT_NEAR(u, balance_speed(*forces.model().ship, w.actuators()), 0.01 * u);
+    }
+    const LoadSet& L = w.loads();
+    EXPECT_NEAR(L.prop[0], -(L.hydro[0] + L.wind[0]), 0.01 * L.prop[0]);
+  }
 }
 
 TEST(Dynamics, RudderStepTurnsTheShipToTheExpectedSide) {

@@ -83,8 +83,9 @@ TEST(Scenario, SameSeedGivesByteIdenticalRuns) {
     EXPECT_EQ(test::slurp(e.path()), test::slurp(b / rel)) << rel;
     ++files;
   }
-  // 4 IMUs, gnss, heading, wind, propulsion, vessel.toml, 3 truth files, 6 scene files.
-  EXPECT_EQ(files, 18);
+  // 4 IMUs, gnss, heading, wind, propulsion, vessel.toml, 5 truth files (motion, loads,
+  // imu_mounting, vessel, ship), 6 scene files.
+  EXPECT_EQ(files, 20);
   EXPECT_NE(test::slurp(a / "sensors/imu1.csv"), test::slurp(c / "sensors/imu1.csv"));
   // The run directory is readable by the estimator's parsers.
   const VesselParams v = parse_vessel_toml(a / "vessel.toml");

@@ -98,7 +98,7 @@ TEST(WorldComponents, HeaveDampingOpposesTheHeaveVelocity) {
   const HullForces f(o);
   HullState s;
   s.v_b = Vec3(0.0, 0.0, 0.5);
-  const Vec6 tau = f.hydro(s);
+  const Vec6 tau = f.hydro(s, Vec3::Zero());
   const HullForceModel& m = f.model();
   EXPECT_GT(m.c_heave, 0.0);
   // Linear plus quadratic (analytic).
@@ -126,8 +126,9 @@ TEST(WorldComponents, IntegratorGivesTheAddedMassItsShareOfASurgeForce) {
 }
 
 TEST(WorldComponents, SolvePitchInvertsThePropellerThrust) {
-  const SimOptions o = test::calm_options(6.0);
-  const Propulsion p(o, 0.01, 10);
+  SimOptions o = test::calm_options(6.0);
+  o.truth.model = TruthModel::estimator;  // the open B-series of the told model
+  const Propulsion p(o, std::nullopt, 0.01, 10);
   const PropulsionModel& m = p.model();
   for (const double thrust : {1.0e5, 4.0e5, -1.0e5}) {
     const double pd = p.solve_pitch(thrust, 150.0, 5.0);
@@ -140,10 +141,23 @@ TEST(WorldComponents, SolvePitchInvertsThePropellerThrust) {
   }
 }
 
+TEST(WorldComponents, SolvePitchInvertsTheDuctedPropellerOfTheIndependentTruth) {
+  const SimOptions o = test::calm_options(6.0);
+  const HullForces f(o);
+  ASSERT_TRUE(f.model().ship.has_value());
+  const Propulsion p(o, f.model().ship, 0.01, 10);
+  for (const double thrust : {1.0e5, 4.0e5, -1.0e5}) {
+    const double pd = p.solve_pitch(thrust, 150.0, 5.0);
+    const double t = thrust_torque(f.model().ship->propeller, 1025.0, 150.0, pd, 5.0).thrust_n;
+    // 40 bisections: far below 1 N of thrust (the Ka curves are continuous in P/D).
+    EXPECT_NEAR(t, thrust, 1.0) << thrust;
+  }
+}
+
 TEST(WorldComponents, RudderSlewsAtItsRateLimit) {
   SimOptions o = test::calm_options(0.0);
   o.autopilot.rudder = {{0.0, 20.0 * kDegToRad}};  // manual: hard over at once
-  Propulsion p(o, 0.01, 10);
+  Propulsion p(o, std::nullopt, 0.01, 10);
   const HullState s;
   for (long k = 0; k < 100; ++k)
     p.control(k, static_cast<double>(k) * 0.01, s);

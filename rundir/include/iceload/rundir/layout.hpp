@@ -27,6 +27,7 @@ inline constexpr const char* kTruthDir = "truth";
 inline constexpr const char* kTruthMotionFile = "truth/motion.csv";
 inline constexpr const char* kTruthLoadsFile = "truth/loads.csv";
 inline constexpr const char* kTruthVesselFile = "truth/vessel.toml";  // the simulated ship
+inline constexpr const char* kTruthShipFile = "truth/ship.toml";  // the independent truth's physics
 inline constexpr const char* kImuMountingFile = "truth/imu_mounting.toml";
 inline constexpr const char* kEstimateFile = "estimate.csv";
 inline constexpr const char* kMetricsFile = "metrics.json";
@@ -45,12 +46,18 @@ const std::vector<std::string>& gnss_columns();        // t,lat,lon,alt
 const std::vector<std::string>& heading_columns();     // t,heading
 const std::vector<std::string>& wind_columns();        // t,speed,angle
 const std::vector<std::string>& propulsion_columns();  // t,rpm_port,...,rudder_stbd
+// Optional columns of propulsion.csv after those: shaft torque (N m) and shaft power (W) per
+// shaft, as torque meters log them (the simulator writes them with its independent truth).
+const std::vector<std::string>& propulsion_shaft_columns();  // torque_port,...,power_stbd
 // truth/motion.csv: t, position NED, Euler angles, body velocity and rates, acceleration of CO
 // and angular acceleration in body axes.
 const std::vector<std::string>& truth_motion_columns();
 // truth/loads.csv: t, ice_*, hydro_*, prop_*, wind_*, restoring_*, added_mass_* (6 DoFs each),
 // contacts.
 const std::vector<std::string>& truth_load_columns();
+// Optional columns of truth/loads.csv after those: the rudders' share of prop_X, prop_Y, prop_N
+// (the simulator writes them with its independent truth).
+const std::vector<std::string>& truth_rudder_columns();  // rudder_X, rudder_Y, rudder_N
 inline constexpr std::array<const char*, 6> kTruthLoadComponents = {
     "ice", "hydro", "prop", "wind", "restoring", "added_mass"};
 

@@ -10,6 +10,7 @@
 #include "iceload/simulator/hull.hpp"
 #include "iceload/simulator/ice_field.hpp"
 #include "iceload/simulator/sensors.hpp"
+#include "iceload/simulator/truth.hpp"
 
 namespace iceload::sim {
 
@@ -36,6 +37,12 @@ struct AutopilotParams {
   double heading_kp = 3.0;               // rudder rad per rad of heading error
   double heading_kd = 60.0;              // s: rudder rad per rad/s of yaw rate
   double heading_ki = 0.02;              // 1/s
+  // Zig-zag trial (IMO MSC.137(76)): from zigzag_start the rudder goes to +zigzag_rudder, and is
+  // put over to the other side each time the heading has changed by zigzag_heading from the
+  // heading at the start (0: no trial; it replaces the heading loop and any rudder schedule).
+  double zigzag_rudder = 0.0;   // rad
+  double zigzag_heading = 0.0;  // rad
+  double zigzag_start = 0.0;    // s
 };
 
 struct WindFieldParams {
@@ -82,7 +89,11 @@ struct SolverParams {
 };
 
 struct SimOptions {
-  VesselParams vessel = oden_vessel();  // the truth; written as vessel.toml (told = true)
+  // The ship's particulars, geometry and the paper's nominal coefficients: what the operator
+  // knows, told to the estimator (vessel.toml, with the survey error of `truth`). The truth obeys
+  // them only with `truth.model = estimator`.
+  VesselParams vessel = oden_vessel();
+  TruthParams truth;  // the truth's own physics (independent by default)
   HullParams hull;
   IceFieldParams ice;
   SensorParams sensors;

@@ -28,8 +28,16 @@ using ProgressFn = std::function<void(double, double)>;
 RunSummary run_simulation(const SimOptions& options, const std::filesystem::path& run_dir,
                           const ProgressFn& progress = {});
 
-// The vessel description written to vessel.toml: the truth's particulars with the GNSS origin,
-// the IMU files and NOMINAL installation angles (the misalignments stay unknown).
+// The vessel description written to vessel.toml, what an operator knows: the ship's particulars
+// and the paper's nominal coefficients of `[vessel]`, the GNSS origin, the IMU files with NOMINAL
+// installation angles (the misalignments stay unknown), and [seakeeping]. With the independent
+// truth the lever arms are as surveyed (true + `truth.survey_sigma` noise) and [seakeeping] has
+// the stability booklet's values (GM_T, IMO's roll period, nominal damping), not the hull's;
+// with `truth.model = estimator` the true lever arms and the hull's own roll model.
 VesselParams told_vessel(const SimOptions& options);
+
+// truth/vessel.toml: the ship as built (true lever arms, the hull's mass properties and roll
+// model); its hydrodynamic coefficients are the told ones (the independent physics: ship.toml).
+VesselParams true_vessel(const SimOptions& options);
 
 }  // namespace iceload::sim

@@ -62,7 +62,8 @@ struct SensorParams {
   double rpm_sigma = 0.5;                               // rev/min
   double pd_sigma = 0.005;
   double rudder_sigma = 0.2 * kDegToRad;
-  bool noise_free = false;  // exact readings (misalignment is kept: it is mounting)
+  double torque_sigma = 0.01;  // relative 1σ of the shaft torque meters (power follows: 2π n Q)
+  bool noise_free = false;     // exact readings (misalignment is kept: it is mounting)
 };
 
 // One IMU's error state (seeded, deterministic).
@@ -97,6 +98,7 @@ struct SensorInputs {
   const Vec3& alpha_b;               // angular acceleration over the substep
   const PropulsionState& actuators;  // shafts, pitches, rudders
   const Vec3& air_at_anemometer_b;   // air velocity relative to the anemometer, body axes
+  const std::array<double, 2>* shaft_torque = nullptr;  // N m, port, stbd (null: not logged)
 };
 
 // Every sensor of the ship: the IMUs (eqs. (4)-(5): the specific force at each lever arm, interval
@@ -127,7 +129,7 @@ class SensorSuite {
     std::vector<ImuErrorModel> imu_error;
     std::vector<Vec3> sum_f, sum_w;  // interval sums, sensor axes
     int imu_count = 0;
-    Rng gnss_rng{0}, heading_rng{0}, anemometer_rng{0}, propulsion_rng{0};
+    Rng gnss_rng{0}, heading_rng{0}, anemometer_rng{0}, propulsion_rng{0}, torque_rng{0};
   };
   void sample_imus(long n, const SensorInputs& in, Samples& out);
   void sample_others(long n, const SensorInputs& in, Samples& out);

@@ -26,11 +26,13 @@ struct HullState {
 // The loads of one substep, body axes about CO, (X, Y, Z, K, M, N).
 struct LoadSet {
   Vec6 ice = Vec6::Zero();         // Bullet contact impulses / substep
-  Vec6 hydro = Vec6::Zero();       // eq. (36) in X, Y, N; damping in Z, K, M
+  Vec6 hydro = Vec6::Zero();       // MMG + Holtrop (or eq. (36)) in X, Y, N; damping in Z, K, M
   Vec6 restoring = Vec6::Zero();   // hydrostatic pressure + gravity
-  Vec6 prop = Vec6::Zero();        // eqs. (34)-(35), with roll/pitch moments of the shaft height
-  Vec6 wind = Vec6::Zero();        // eqs. (37)-(38), with roll/pitch moments of the wind centre
+  Vec6 prop = Vec6::Zero();        // propellers and rudders, with roll/pitch moments of the shaft
+                                   // height (eqs. (34)-(35) with the estimator truth)
+  Vec6 wind = Vec6::Zero();        // Blendermann (or eqs. (37)-(38)), roll/pitch of the wind centre
   Vec6 added_mass = Vec6::Zero();  // −M_A ν̇ − C_A(ν) ν
+  Vec3 rudder = Vec3::Zero();      // X, Y, N of the rudders: part of prop (independent truth)
   Vec6 total() const { return ice + hydro + restoring + prop + wind + added_mass; }
   int contacts = 0;  // hull contact points with a positive normal impulse
 };
@@ -47,9 +49,12 @@ struct Samples {
   std::array<double, 2> wind{};  // m/s, deg
   bool propulsion_due = false;
   std::array<double, 6> propulsion{};  // rpm p/s, pd p/s, rudder p/s (deg)
+  bool shaft_logged = false;           // the independent truth's shafts: torque and power
+  std::array<double, 4> shaft{};       // torque p/s (N m), power p/s (W), with the propulsion
   bool truth_due = false;
   std::array<double, 18> motion{};  // truth/motion.csv after t
   std::array<double, 37> loads{};   // truth/loads.csv after t
+  std::array<double, 3> rudder{};   // rudder_X, rudder_Y, rudder_N (independent truth only)
 };
 
 }  // namespace iceload::sim
