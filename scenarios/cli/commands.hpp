@@ -15,6 +15,7 @@ void add_simulate_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_score_command(CLI::App& app);
 void add_budget_command(CLI::App& app);
+void add_ship_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 #endif
 

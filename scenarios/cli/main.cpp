@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   iceload::cli::add_run_command(app);
   iceload::cli::add_score_command(app);
   iceload::cli::add_budget_command(app);
+  iceload::cli::add_ship_command(app);
   iceload::cli::add_sweep_command(app);
 #endif
   try {

@@ -57,19 +57,31 @@ constexpr std::array<SeriesTerm, 10> kKq{{
     {+0.000861, 6, 2},
 }};
 
+// Powers 0…6 of x (the series' highest power is 6): the sums below without std::pow.
+std::array<double, 8> powers(double x) {
+  std::array<double, 8> p{};
+  p[0] = 1.0;
+  for (size_t i = 1; i < p.size(); ++i)
+    p[i] = p[i - 1] * x;
+  return p;
+}
+
 double evaluate(std::span<const SeriesTerm> terms, double j, double pd) {
+  const std::array<double, 8> P = powers(pd), J = powers(j);
   double sum = 0.0;
   for (const SeriesTerm& t : terms)
-    sum += t.a * std::pow(pd, t.pd_power) * std::pow(j, t.j_power);
+    sum += t.a * P[static_cast<size_t>(t.pd_power)] * J[static_cast<size_t>(t.j_power)];
   return sum;
 }
 
 // ∂K/∂J of the polynomial.
 double evaluate_dj(std::span<const SeriesTerm> terms, double j, double pd) {
+  const std::array<double, 8> P = powers(pd), J = powers(j);
   double sum = 0.0;
   for (const SeriesTerm& t : terms) {
     if (t.j_power == 0) continue;
-    sum += t.a * t.j_power * std::pow(pd, t.pd_power) * std::pow(j, t.j_power - 1);
+    sum += t.a * t.j_power * P[static_cast<size_t>(t.pd_power)] *
+           J[static_cast<size_t>(t.j_power - 1)];
   }
   return sum;
 }
@@ -87,15 +99,24 @@ double kq(double j, double pd) {
 }
 
 double zero_thrust_advance_ratio(double pd) {
-  // bisection: K_T(0) > 0 > K_T(2) for every P/D of the series
+  // K_T(0) > 0 > K_T(2) for every P/D of the series; K_T falls monotonically on [0, J₀], so
+  // Newton's method from the bracket's secant converges in a few steps, kept inside the bracket
+  // (bisection where a step would leave it) until the bracket or the step is at round-off.
   double lo = 0.0, hi = 2.0;
-  if (!(kt_total(lo, pd) > 0.0 && kt_total(hi, pd) < 0.0))
+  const double k_lo = kt_total(lo, pd), k_hi = kt_total(hi, pd);
+  if (!(k_lo > 0.0 && k_hi < 0.0))
     throw std::invalid_argument("zero_thrust_advance_ratio: P/D outside the Ka 4-70/19A series");
+  double j = lo + (hi - lo) * k_lo / (k_lo - k_hi);
   for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (kt_total(mid, pd) > 0.0 ? lo : hi) = mid;
+    const double k = kt_total(j, pd);
+    (k > 0.0 ? lo : hi) = j;
+    const double slope = evaluate_dj(kKtTotal, j, pd);
+    double next = slope < 0.0 ? j - k / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - j) <= 1e-15 || hi - lo <= 1e-15) return next;
+    j = next;
   }
-  return 0.5 * (lo + hi);
+  return j;
 }
 
 double open_water_efficiency(double j, double pd) {
@@ -139,9 +160,9 @@ PropellerForces thrust_torque(const DuctedPropellerParams& params, double rho_wa
   const double kt_factor = push > 0.0 ? 1.0 : params.curves.astern_thrust_factor;
   const double kq_factor = push > 0.0 ? 1.0 : params.curves.astern_torque_factor;
   // T = ρ n² D⁴ K_T, Q = ρ n² D⁵ K_Q, P = 2π n Q
-  out.thrust_n = push * kt_factor * rho_water_kg_m3 * n * n * std::pow(d, 4) * c.kt;
+  out.thrust_n = push * kt_factor * rho_water_kg_m3 * n * n * (d * d * d * d) * c.kt;
   out.torque_nm =
-      (n > 0.0 ? 1.0 : -1.0) * kq_factor * rho_water_kg_m3 * n * n * std::pow(d, 5) * c.kq;
+      (n > 0.0 ? 1.0 : -1.0) * kq_factor * rho_water_kg_m3 * n * n * (d * d * d * d * d) * c.kq;
   out.shaft_power_w = 2.0 * std::numbers::pi * n * out.torque_nm;
   out.advance_ratio = u_a_m_s / (std::abs(n) * d);
   return out;

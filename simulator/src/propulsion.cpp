@@ -98,7 +98,7 @@ void Propulsion::control(long k, double t, const HullState& s) {
     // pitch is not saturated in the error's direction.
     const bool sat = (pd >= ap.pd_max && e > 0.0) || (pd <= ap.pd_min && e < 0.0);
     if (!sat && std::abs(e) < 1.5) c.speed_integral += e * Tc / ap.speed_integral_time;
-    c.pd_cmd = {pd, pd};
+    if (!ap.hold_pitch) c.pd_cmd = {pd, pd};
 
     // heading: PID on the heading error through both rudders (or the manual schedule)
     const double psi_cmd = command_at(ap.heading, t);

@@ -56,6 +56,7 @@ void read_autopilot(TomlTable& t, AutopilotParams& a) {
   read_deg(t, "zigzag_rudder", a.zigzag_rudder, 0.0, 70.0);
   read_deg(t, "zigzag_heading", a.zigzag_heading, 0.0, 90.0);
   t.read("zigzag_start", a.zigzag_start, 0.0, 1.0e6);
+  t.read("hold_pitch", a.hold_pitch);
   if ((a.zigzag_rudder > 0.0) != (a.zigzag_heading > 0.0)) {
     t.fail(a.zigzag_rudder > 0.0 ? "zigzag_heading" : "zigzag_rudder",
            "a zig-zag trial needs both zigzag_rudder and zigzag_heading");

@@ -1,5 +1,7 @@
 #include "ship_physics.hpp"
 
+#include "iceload/estimator/error.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -257,6 +259,39 @@ std::string ship_physics_toml(const ShipPhysics& p, const TruthParams& t) {
       t.current.speed, t.current.direction_to * kRadToDeg, t.current.meander_amplitude * kRadToDeg,
       t.current.meander_period);
   return s;
+}
+
+}  // namespace iceload::sim
+
+namespace iceload::sim {
+
+std::vector<SelfPropulsionPoint> truth_self_propulsion(const SimOptions& o,
+                                                       const std::vector<double>& speeds) {
+  const ShipPhysics p = make_ship_physics(o, make_hull_mesh(o.vessel, o.hull));
+  const double rpm = o.autopilot.shaft_rpm;
+  std::vector<SelfPropulsionPoint> out;
+  for (const double u : speeds) {
+    if (!(u > 0.0)) throw InputError(fmt::format("self-propulsion: speed must be > 0, got {}", u));
+    SelfPropulsionPoint q;
+    q.speed = u;
+    q.resistance = p.resistance_at(u);
+    q.wake_fraction = p.wake_at(u);
+    q.thrust_deduction = p.open_water_deduction_at(u);
+    const double T = q.resistance / (2.0 * (1.0 - q.thrust_deduction));
+    const double u_a = (1.0 - q.wake_fraction) * u;
+    double lo = o.autopilot.pd_min, hi = o.autopilot.pd_max;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (p.shaft_thrust(rpm, mid, u_a) > T ? hi : lo) = mid;
+    }
+    q.pitch_ratio = 0.5 * (lo + hi);
+    const PropellerForces f = thrust_torque(p.propeller, p.rho, rpm, q.pitch_ratio, u_a);
+    q.shaft_thrust = f.thrust_n;
+    q.shaft_torque = f.torque_nm;
+    q.shaft_power = f.shaft_power_w;
+    out.push_back(q);
+  }
+  return out;
 }
 
 }  // namespace iceload::sim

@@ -218,6 +218,24 @@ TEST(ClosedLoopIndependentTruth, OpenWaterFalseAlarmIsTheToldModelsError) {
   const ErrorBudget bs = budget_of(dir, "estimate.csv", skip);
   EXPECT_LT(std::abs(bs.term("estimation").mean[0]), 11e3);
   EXPECT_NEAR(bs.term("total").mean[0], dof(sm, "X").mean_est, 1.0);
+  // The command prints the same table; `iceload ship` the told model's false load at 6 m/s.
+  const test::CliResult cli = test::run_cli("budget " + dir.string() + " --skip 60");
+  EXPECT_EQ(cli.status, 0) << cli.output;
+  EXPECT_NE(cli.output.find(format_budget(bs)), std::string::npos) << cli.output;
+  const fs::path figure = dir / "ship.png";
+  const test::CliResult ship = test::run_cli(
+      "ship " +
+      (fs::path(ICELOAD_SOURCE_DIR) / "scenarios/library/open_water_calm_short.toml").string() +
+      " --from 6 --to 6 -o " + figure.string());
+  EXPECT_EQ(ship.status, 0) << ship.output;
+  EXPECT_TRUE(fs::exists(figure));
+  // The straight-ahead prediction of the false load at 6 m/s against the closed loop's model
+  // part (−124 kN): the same models, in steady state (5 kN: the loop's small sway and yaw).
+  const size_t row = ship.output.find("\n  6.0 |");
+  ASSERT_NE(row, std::string::npos) << ship.output;
+  const std::string line = ship.output.substr(row + 1, ship.output.find('\n', row + 1) - row - 1);
+  const double predicted = std::stod(line.substr(line.rfind(' ') + 1)) * 1e3;
+  EXPECT_NEAR(predicted, model_x, 5e3) << line;
   fs::remove_all(dir);
 }
 

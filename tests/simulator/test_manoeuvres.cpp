@@ -44,9 +44,11 @@ Track sail(SimOptions o, double duration) {
   return tr;
 }
 
+// IMO's trials keep the engine setting: the pitch stays at its trim for the approach speed.
 SimOptions calm_trial() {
   SimOptions o = test::calm_options(kApproachSpeed);
   o.truth.model = TruthModel::independent;
+  o.autopilot.hold_pitch = true;
   return o;
 }
 
@@ -99,6 +101,25 @@ TEST(Manoeuvres, TurningCircleAt35DegreesMeetsImo) {
     EXPECT_LT(t.tactical, 5.0);  // IMO: tactical diameter ≤ 5 L
     EXPECT_GT(t.advance, 1.0);   // a ship, not a top: the old shared model turned in ≈ 0.3 L
   }
+}
+
+// IMO's initial turning ability: with 10° rudder, the ship has run ≤ 2.5 L of track by the time
+// the heading has changed by 10° from the approach course (the execute at t = 10 s).
+TEST(Manoeuvres, InitialTurningAt10DegreesMeetsImo) {
+  SimOptions o = calm_trial();
+  o.autopilot.rudder = {{0.0, 0.0}, {10.0, 10.0 * kDegToRad}};
+  const Track tr = sail(o, 100.0);
+  size_t i0 = 0;
+  while (tr.t[i0] < 10.0)
+    ++i0;
+  double track = 0.0;
+  size_t i = i0 + 1;
+  for (; i < tr.t.size() && tr.heading[i] - tr.heading[i0] < 10.0 * kDegToRad; ++i)
+    track += std::hypot(tr.north[i] - tr.north[i - 1], tr.east[i] - tr.east[i - 1]);
+  ASSERT_LT(i, tr.t.size()) << "the heading did not change by 10°";
+  std::printf("10° rudder: heading changed by 10° after %.2f L of track, %.1f s\n",
+              track / length_pp(), tr.t[i] - 10.0);
+  EXPECT_LT(track / length_pp(), 2.5);  // IMO
 }
 
 // Overshoots (degrees) of a zig-zag δ/ψ from t = 10 s.

@@ -6,6 +6,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 
+#include "iceload/estimator/error.hpp"
 #include "iceload/estimator/load_models.hpp"
 #include "iceload/rundir/layout.hpp"
 #include "iceload/simulator/run.hpp"
@@ -95,6 +96,24 @@ TEST(TruthModels, ResistanceTableIsHoltropAtItsNodes) {
     EXPECT_NEAR(ship.hull_force(-u, 0.0, 0.0).x(), R, 1e-9 * R) << u;  // astern: opposes it
   }
   EXPECT_EQ(ship.hull_force(0.0, 0.0, 0.0), Vec3::Zero());
+}
+
+TEST(TruthModels, SelfPropulsionBalancesThrustAndResistance) {
+  const SimOptions o = test::calm_options(0.0);
+  const ShipPhysics ship = make_ship_physics(o, make_hull_mesh(o.vessel, o.hull));
+  const auto points = truth_self_propulsion(o, {3.0, 6.0});
+  ASSERT_EQ(points.size(), 2u);
+  for (const SelfPropulsionPoint& q : points) {
+    PropulsionState act;
+    act.rpm = {o.autopilot.shaft_rpm, o.autopilot.shaft_rpm};
+    act.pd = {q.pitch_ratio, q.pitch_ratio};
+    // The propulsion block at that pitch gives the resistance back (60 bisections: round-off).
+    const double X = ship.propulsion_force(act, q.speed, 0.0, 0.0).xyn.x();
+    EXPECT_NEAR(X, q.resistance, 1e-6 * q.resistance) << q.speed;
+    EXPECT_NEAR(q.shaft_power, 2.0 * kPi * o.autopilot.shaft_rpm / 60.0 * q.shaft_torque, 1.0);
+  }
+  EXPECT_GT(points[1].shaft_power, points[0].shaft_power);
+  EXPECT_THROW(truth_self_propulsion(o, {0.0}), InputError);
 }
 
 // Metres east and north of the origin of a GNSS fix.

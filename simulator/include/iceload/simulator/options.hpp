@@ -43,6 +43,9 @@ struct AutopilotParams {
   double zigzag_rudder = 0.0;   // rad
   double zigzag_heading = 0.0;  // rad
   double zigzag_start = 0.0;    // s
+  // Manoeuvring trials keep the engine setting (IMO MSC.137(76)): the pitch stays at its trim
+  // for the initial speed and the speed loop is off.
+  bool hold_pitch = false;
 };
 
 struct WindFieldParams {

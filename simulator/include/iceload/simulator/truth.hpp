@@ -6,6 +6,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "iceload/simulator/mmg.hpp"
 #include "iceload/simulator/wind_blendermann.hpp"
@@ -64,5 +65,24 @@ struct TruthParams {
   BlendermannParams wind;  // areas, length and ship type: Blendermann's research vessel
   CurrentParams current;
 };
+
+struct SimOptions;
+
+// The independent truth straight ahead in calm open water, self-propelled at one speed: what
+// `iceload ship` tabulates and plots beside the told model.
+struct SelfPropulsionPoint {
+  double speed = 0.0;             // m/s through the water
+  double resistance = 0.0;        // N, Holtrop × resistance_factor
+  double wake_fraction = 0.0;     // w
+  double thrust_deduction = 0.0;  // t (open water: t_H)
+  double pitch_ratio = 0.0;       // P/D of both shafts at the autopilot's rpm
+  double shaft_thrust = 0.0;      // N, each shaft
+  double shaft_torque = 0.0;      // N m, each shaft
+  double shaft_power = 0.0;       // W, each shaft
+};
+// At each speed (> 0): the pitch at which both propellers at `autopilot.shaft_rpm` balance the
+// resistance, (1 − t) 2T = R (bisection within the pitch limits). InputError for a speed ≤ 0.
+std::vector<SelfPropulsionPoint> truth_self_propulsion(const SimOptions& options,
+                                                       const std::vector<double>& speeds);
 
 }  // namespace iceload::sim
