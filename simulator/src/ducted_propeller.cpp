@@ -123,26 +123,41 @@ double open_water_efficiency(double j, double pd) {
   return j * kt_total(j, pd) / (2.0 * std::numbers::pi * kq(j, pd));
 }
 
+namespace {
+
+// Inside the series' pitch range: bollard values for inflow from behind, the polynomials up to
+// zero thrust, continued linearly beyond it (braking, windmilling).
+DuctedCoefficients in_series(double j_along, double pd) {
+  const double j0 = zero_thrust_advance_ratio(pd);
+  if (j_along <= 0.0) return {kt_total(0.0, pd), kq(0.0, pd)};
+  if (j_along <= j0) return {kt_total(j_along, pd), kq(j_along, pd)};
+  const double dj = j_along - j0;
+  return {evaluate_dj(kKtTotal, j0, pd) * dj, kq(j0, pd) + evaluate_dj(kKq, j0, pd) * dj};
+}
+
+}  // namespace
+
+double low_pitch_exponent_kt(const DuctedSeriesCurves& curves) {
+  const double p0 = curves.pd_min, p1 = p0 + 0.2;
+  return std::log(kt_total(0.0, p1) / kt_total(0.0, p0)) / std::log(p1 / p0);
+}
+
+double low_pitch_exponent_kq(const DuctedSeriesCurves& curves) {
+  const double p0 = curves.pd_min, p1 = p0 + 0.2;
+  return std::log(kq(0.0, p1) / kq(0.0, p0)) / std::log(p1 / p0);
+}
+
 DuctedCoefficients ducted_coefficients(const DuctedSeriesCurves& curves, double j_along,
                                        double pd_abs) {
-  // pitch: below the series blend linearly to zero at zero pitch, above it hold
-  const double pd_eval = std::clamp(pd_abs, curves.pd_min, curves.pd_max);
-  const double pitch_scale = pd_abs < curves.pd_min ? pd_abs / curves.pd_min : 1.0;
-  // advance: bollard values for inflow from behind, polynomials, linear beyond zero thrust
-  DuctedCoefficients c{};
-  const double j0 = zero_thrust_advance_ratio(pd_eval);
-  if (j_along <= 0.0) {
-    c = {kt_total(0.0, pd_eval), kq(0.0, pd_eval)};
-  } else if (j_along <= j0) {
-    c = {kt_total(j_along, pd_eval), kq(j_along, pd_eval)};
-  } else {
-    const double dj = j_along - j0;
-    c = {evaluate_dj(kKtTotal, j0, pd_eval) * dj,
-         kq(j0, pd_eval) + evaluate_dj(kKq, j0, pd_eval) * dj};
-  }
-  c.kt *= pitch_scale;
-  c.kq *= pitch_scale;
-  return c;
+  // above the series: held at its highest pitch
+  if (pd_abs >= curves.pd_min) return in_series(j_along, std::min(pd_abs, curves.pd_max));
+  if (pd_abs <= 0.0) return {0.0, 0.0};
+  // below it: the series' own similarity in pitch — J₀ ∝ P/D and K(0) ∝ (P/D)^a —,
+  // K(J, p) = s^a K(J / s, p_min) with s = p / p_min (docs/simulator.md)
+  const double scale = pd_abs / curves.pd_min;
+  const DuctedCoefficients c = in_series(j_along / scale, curves.pd_min);
+  return {std::pow(scale, low_pitch_exponent_kt(curves)) * c.kt,
+          std::pow(scale, low_pitch_exponent_kq(curves)) * c.kq};
 }
 
 PropellerForces thrust_torque(const DuctedPropellerParams& params, double rho_water_kg_m3,

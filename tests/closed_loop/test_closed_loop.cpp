@@ -240,50 +240,51 @@ TEST(ClosedLoopIndependentTruth, OpenWaterFalseAlarmIsTheToldModelsError) {
 }
 
 TEST(ClosedLoopIndependentTruth, OdenMarginalIceZoneShort) {
-  // Measured, scenario seed (seeds 101–103): mean surge error paper −31.1 % (−29.0, −31.0,
-  // −30.6), aided −13.1 % (−10.5, −12.8, −12.0), smoothed −11.5 % (−11.4, −12.0, −10.6) — with
-  // the shared model −18.8 %, −2.5 %, −0.8 %; 0.2 Hz surge correlation 0.380 / 0.896 / 0.925
-  // (0.400 / 0.869 / 0.907, 0.297 / 0.774 / 0.848, 0.272 / 0.870 / 0.884). The budget: the told
-  // model −85.5 kN in the mean (hydro +258, thrust −372, rudder +30 kN), the smoothed estimation
-  // part −3.0 kN (0.4 % of the −770 kN true).
+  // Measured, scenario seed (seeds 101–103): mean surge error paper −40.9 % (−38.7, −41.2,
+  // −40.2), aided −23.1 % (−22.1, −23.4, −22.8), smoothed −21.5 % (−23.1, −22.6, −21.4) — with
+  // the shared model −18.8 %, −2.5 %, −0.8 %; 0.2 Hz surge correlation 0.362 / 0.940 / 0.960
+  // (0.416 / 0.890 / 0.949, 0.452 / 0.892 / 0.939, 0.279 / 0.890 / 0.920). The budget: the told
+  // model −159.5 kN in the mean (−161.8 … −167.6; the deceleration to 3 m/s, where the told
+  // open propeller's thrust at the truth's low pitch is several times the ducted one's), the
+  // smoothed estimation part −3.3 kN (−1.8, +0.7, +2.9) of the −756 kN true.
   fs::path dir;
   const Scores s = run_library("oden_miz_short", &dir, 0, sim::TruthModel::independent);
   const DofScore& x = dof(s, "X");
   EXPECT_LT(x.mean_true, -400e3);
-  EXPECT_GT(x.mean_rel_error, -0.34);  // mean −30.4 %, sd 0.97: [−33.3, −27.5]
-  EXPECT_LT(x.mean_rel_error, -0.27);
-  EXPECT_GT(band(x, 0.2).corr, 0.15);  // mean 0.337, sd 0.062
+  EXPECT_GT(x.mean_rel_error, -0.44);  // mean −40.2 %, sd 1.10: [−43.5, −36.9]
+  EXPECT_LT(x.mean_rel_error, -0.36);
+  EXPECT_GT(band(x, 0.2).corr, 0.15);  // mean 0.377, sd 0.075
   const Scores a = rescore_with_aided(dir, "oden_miz_short", false);
-  EXPECT_GT(dof(a, "X").mean_rel_error, -0.16);  // mean −12.1 %, sd 1.16: [−15.6, −8.6]
-  EXPECT_LT(dof(a, "X").mean_rel_error, -0.08);
-  EXPECT_GT(band(dof(a, "X"), 0.2).corr, 0.69);  // mean 0.852, sd 0.054
+  EXPECT_GT(dof(a, "X").mean_rel_error, -0.25);  // mean −22.9 %, sd 0.53: [−24.4, −21.3]
+  EXPECT_LT(dof(a, "X").mean_rel_error, -0.21);
+  EXPECT_GT(band(dof(a, "X"), 0.2).corr, 0.82);  // mean 0.903, sd 0.025
   const Scores sm = rescore_with_aided(dir, "oden_miz_short", true);
-  EXPECT_GT(dof(sm, "X").mean_rel_error, -0.14);  // mean −11.4 %, sd 0.58: [−13.1, −9.6]
-  EXPECT_LT(dof(sm, "X").mean_rel_error, -0.09);
-  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.79);  // mean 0.891, sd 0.033
+  EXPECT_GT(dof(sm, "X").mean_rel_error, -0.25);  // mean −22.1 %, sd 0.84: [−24.7, −19.6]
+  EXPECT_LT(dof(sm, "X").mean_rel_error, -0.19);
+  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.89);  // mean 0.942, sd 0.017
   // Sensing alone still meets the 2 % on the smoothed mean: the model is the error.
   const ErrorBudget b = budget_of(dir, "estimate.csv", s.skip);
   EXPECT_LT(std::abs(b.term("estimation").mean[0]), 0.02 * std::abs(x.mean_true));
-  EXPECT_LT(b.term("model").mean[0], -0.05 * std::abs(x.mean_true));
+  EXPECT_LT(b.term("model").mean[0], -0.15 * std::abs(x.mean_true));  // −21 % … −22 %
   fs::remove_all(dir);
 }
 
 TEST(ClosedLoopIndependentTruth, IceEdgeShort) {
-  // Measured, scenario seed (101–103): mean surge error paper −33.8 % (−33.4, −34.4, −30.9),
-  // aided −28.4 % (−21.5, −26.3, −22.4), smoothed −23.0 % (−21.7, −23.2, −20.8); with the
-  // shared model the paper pipeline's was −10.5 %. 0.2 Hz surge correlation 0.763 / 0.934 /
-  // 0.995 (paper 0.708, 0.704, 0.742).
+  // Measured, scenario seed (101–103): mean surge error paper −33.2 % (−32.2, −32.8, −29.7),
+  // aided −27.9 % (−21.3, −25.7, −22.4), smoothed −22.7 % (−21.5, −22.7, −20.7); with the
+  // shared model the paper pipeline's was −10.5 %. 0.2 Hz surge correlation paper 0.750 (0.728,
+  // 0.707, 0.686), smoothed 0.996 (0.989, 0.994, 0.985). The told model's part −146 … −149 kN.
   fs::path dir;
   const Scores s = run_library("ice_edge_short", &dir, 0, sim::TruthModel::independent);
   const DofScore& x = dof(s, "X");
   EXPECT_LT(x.mean_true, -300e3);
-  EXPECT_GT(x.mean_rel_error, -0.38);  // mean −33.1 %, sd 1.5: [−37.6, −28.6]
-  EXPECT_LT(x.mean_rel_error, -0.28);
-  EXPECT_GT(band(x, 0.2).corr, 0.6);  // mean 0.729, sd 0.028
+  EXPECT_GT(x.mean_rel_error, -0.37);  // mean −32.0 %, sd 1.58: [−36.7, −27.2]
+  EXPECT_LT(x.mean_rel_error, -0.27);
+  EXPECT_GT(band(x, 0.2).corr, 0.63);  // mean 0.718, sd 0.027
   const Scores sm = rescore_with_aided(dir, "ice_edge_short", true);
-  EXPECT_GT(dof(sm, "X").mean_rel_error, -0.26);  // mean −22.2 %, sd 1.1: [−25.5, −18.9]
-  EXPECT_LT(dof(sm, "X").mean_rel_error, -0.18);
-  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.95);  // 0.990–0.995
+  EXPECT_GT(dof(sm, "X").mean_rel_error, -0.25);  // mean −21.9 %, sd 0.96: [−24.8, −19.0]
+  EXPECT_LT(dof(sm, "X").mean_rel_error, -0.19);
+  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.97);  // mean 0.991, sd 0.005
   fs::remove_all(dir);
 }
 

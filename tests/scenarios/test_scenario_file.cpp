@@ -76,6 +76,29 @@ lever_arm = [30, 3, -3]
   EXPECT_LT((s.told.gnss.lever_arm_b - s.sim.vessel.gnss.lever_arm_b).cwiseAbs().maxCoeff(), 0.25);
 }
 
+TEST(ScenarioFile, TheToldSeakeepingIsTheStabilityBookletsNotTheHulls) {
+  const Scenario s = parse_scenario_text("", "v.toml");
+  const ShipParticulars& p = s.sim.vessel.ship;
+  const SeakeepingParams& k = s.told.seakeeping;
+  ASSERT_TRUE(k.present);
+  // IMO IS Code 2008, Part A 2.3.4: T = 2 C B / √GM, C = 0.373 + 0.023 B/d − 0.043 L_wl/100;
+  // I (1 + a) = m g GM (T/2π)² = m (C B)² g / π² (Oden: C = 0.4175).
+  const double C = 0.373 + 0.023 * p.beam / p.draught - 0.043 * p.length_waterline / 100.0;
+  EXPECT_NEAR(C, 0.4175, 5e-4);
+  const double total = p.mass * (C * p.beam) * (C * p.beam) * 9.81 / (kPi * kPi);
+  EXPECT_NEAR(k.roll_inertia * (1.0 + k.added_inertia_roll), total, 1e-9 * total);
+  EXPECT_EQ(k.roll_damping_ratio, 0.10);
+  EXPECT_EQ(k.roll_drag_coefficient, 0.0);
+  // The shared model tells the hull's own (0.36 B rigid, a = 0.2, 5 % damping and drag 0.05).
+  const Scenario shared = parse_scenario_text("[truth]\nmodel = \"estimator\"\n", "v.toml");
+  const double kxx = 0.36 * p.beam;
+  EXPECT_NEAR(shared.told.seakeeping.roll_inertia, p.mass * kxx * kxx, 1e-6 * p.mass * kxx * kxx);
+  EXPECT_EQ(shared.told.seakeeping.roll_damping_ratio, 0.05);
+  EXPECT_NE(k.roll_inertia, shared.told.seakeeping.roll_inertia);
+  // GM_T is the hull's in both (a booklet states it).
+  EXPECT_EQ(k.gm_transverse, shared.told.seakeeping.gm_transverse);
+}
+
 TEST(ScenarioFile, TheSharedTruthModelTellsTheTrueLayoutAndTheSurveyErrorIsSeeded) {
   const std::string layout = R"(
 [[vessel.imu]]

@@ -113,10 +113,25 @@ TEST(DuctedPropeller, OffDesignExtension) {
     EXPECT_LT(std::abs(thrust_torque(p, rho, rpm, 1.0, ua).thrust_n), 0.1) << rpm;
   }
   EXPECT_EQ(thrust_torque(p, rho, 0.0, 1.0, ua).thrust_n, 0.0);
-  // pitch blend: continuous at |P/D| = 0.6, zero at zero pitch
+  // below the series' pitch: continuous at |P/D| = 0.6, zero at zero pitch, and the series'
+  // similarity K(J, p) = s^a K(J/s, 0.6) (analytic at s = 1/2)
   EXPECT_NEAR(ducted_coefficients(p.curves, 0.2, 0.6 - 1e-9).kt, kt_total(0.2, 0.6), 1e-8);
-  EXPECT_NEAR(ducted_coefficients(p.curves, 0.2, 0.3).kt, 0.5 * kt_total(0.2, 0.6), 1e-12);
+  EXPECT_NEAR(ducted_coefficients(p.curves, 0.2, 0.6 - 1e-9).kq, kq(0.2, 0.6), 1e-8);
+  const double a_t = low_pitch_exponent_kt(p.curves), a_q = low_pitch_exponent_kq(p.curves);
+  EXPECT_NEAR(a_t, 1.60, 0.01);  // K_T(0): 0.234 at 0.6, 0.370 at 0.8
+  EXPECT_NEAR(a_q, 1.89, 0.01);  // K_Q(0): 0.01575, 0.02710 (the polynomials unrounded)
+  EXPECT_NEAR(ducted_coefficients(p.curves, 0.2, 0.3).kt, std::pow(0.5, a_t) * kt_total(0.4, 0.6),
+              1e-12);
+  EXPECT_NEAR(ducted_coefficients(p.curves, 0.2, 0.3).kq, std::pow(0.5, a_q) * kq(0.4, 0.6), 1e-12);
+  // J₀ scales with the pitch: at P/D 0.3 the thrust vanishes at half the J₀ of 0.6.
+  const double j0_half = 0.5 * zero_thrust_advance_ratio(0.6);
+  EXPECT_NEAR(ducted_coefficients(p.curves, j0_half, 0.3).kt, 0.0, 1e-9);
+  EXPECT_LT(ducted_coefficients(p.curves, j0_half + 0.05, 0.3).kt, 0.0);  // braking beyond it
   EXPECT_EQ(thrust_torque(p, rho, 150.0, 0.0, ua).thrust_n, 0.0);
+  // A nearly feathered propeller at speed brakes a little: ∝ s^(a − 1), 10⁻³ of P/D 0.6's thrust.
+  const double feathered = thrust_torque(p, rho, 150.0, 1e-6, ua).thrust_n;
+  EXPECT_LT(feathered, 0.0);
+  EXPECT_LT(std::abs(feathered), 1e-3 * thrust_torque(p, rho, 150.0, 0.6, 0.0).thrust_n);
 }
 
 }  // namespace

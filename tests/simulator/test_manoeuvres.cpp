@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <vector>
 
 #include "iceload/simulator/world.hpp"
 #include "sim_support.hpp"
@@ -224,6 +226,48 @@ TEST(Manoeuvres, SpiralLoopHeightAtZeroRudder) {
       "port: loop height %.4f °/s\n",
       rate[0], rate[1], loop);
   EXPECT_LT(std::abs(loop), 0.3);
+}
+
+}  // namespace
+}  // namespace iceload::sim
+
+namespace iceload::sim {
+namespace {
+
+// The whole spiral test (Dieudonné): the rudder stepped from +15° to −15° and back, each held
+// until the yaw rate is steady, the steady yaw rate against the rudder angle. Long (≈ 1 min of
+// CPU: `ctest -L long`); the default suite has the loop height at δ = 0 above.
+TEST(ManoeuvresLong, SpiralTest) {
+  if (!std::getenv("ICELOAD_LONG_TESTS")) GTEST_SKIP() << "set ICELOAD_LONG_TESTS=1 to run";
+  const std::vector<double> down = {15, 10, 5, 3, 2, 1, 0.5, 0, -0.5, -1, -2, -3, -5, -10, -15};
+  std::vector<double> angles = down;
+  for (auto it = down.rbegin() + 1; it != down.rend(); ++it)
+    angles.push_back(*it);
+  constexpr double kHold = 150.0;  // s per step: ≫ the yaw time constant (≈ 20 s)
+  SimOptions o = calm_trial();
+  for (size_t k = 0; k < angles.size(); ++k)
+    o.autopilot.rudder.push_back({kHold * static_cast<double>(k), angles[k] * kDegToRad});
+  const Track tr = sail(o, kHold * static_cast<double>(angles.size()));
+  std::vector<double> steady(angles.size());
+  for (size_t i = 0; i < tr.t.size(); ++i) {
+    const size_t k = static_cast<size_t>(tr.t[i] / kHold);
+    if (k < angles.size() && tr.t[i] >= kHold * static_cast<double>(k + 1) - 1.0)
+      steady[k] = tr.yaw_rate[i] * kRadToDeg;  // the last second of each hold
+  }
+  double loop = 0.0;
+  std::printf("spiral: rudder (deg) → steady yaw rate (deg/s)\n");
+  for (size_t k = 0; k < angles.size(); ++k) {
+    std::printf("  %+5.1f  %+8.4f\n", angles[k], steady[k]);
+    // the same angle on the way back up: the loop height there
+    for (size_t m = k + 1; m < angles.size(); ++m) {
+      if (angles[m] == angles[k]) loop = std::max(loop, std::abs(steady[m] - steady[k]));
+    }
+  }
+  std::printf("spiral loop height: %.4f deg/s\n", loop);
+  EXPECT_LT(loop, 0.3);  // issue 14
+  // Monotone: more rudder, more yaw rate, on both branches (course-stable: one branch).
+  for (size_t k = 1; k < down.size(); ++k)
+    EXPECT_LT(steady[k], steady[k - 1]) << angles[k];
 }
 
 }  // namespace

@@ -42,7 +42,11 @@ double open_water_efficiency(double j, double pd);
 //   j_along < 0          K_T, K_Q held at their J = 0 (bollard) values;
 //   0 ≤ j_along ≤ J₀     the polynomials;
 //   j_along > J₀         continued linearly with their slope at J₀ (braking / windmilling);
-//   |P/D| < 0.6          the P/D = 0.6 values scaled by |P/D|/0.6 (zero at zero pitch);
+//   |P/D| < 0.6          the series' own similarity in pitch, s = |P/D|/0.6:
+//                        K(J, |P/D|) = s^a K(J/s, 0.6) — the zero-thrust J₀ proportional to
+//                        P/D (the series: J₀ = 0.85, 0.84, 0.83 P/D at 0.6, 0.8, 1.0) and the
+//                        bollard K(0) ∝ (P/D)^a, a from the series between 0.6 and 0.8
+//                        (low_pitch_exponent_*: 1.60 for K_T, 1.89 for K_Q); zero at zero pitch;
 //   |P/D| > 1.4          held at 1.4.
 struct DuctedCoefficients {
   double kt;  // along the push direction: T = ρ n² D⁴ kt
@@ -50,6 +54,10 @@ struct DuctedCoefficients {
 };
 DuctedCoefficients ducted_coefficients(const DuctedSeriesCurves& curves, double j_along,
                                        double pd_abs);
+// The exponents a of the low-pitch similarity: ln(K(0, p_min + 0.2) / K(0, p_min)) / ln of the
+// pitch ratio, from the series' own bollard values.
+double low_pitch_exponent_kt(const DuctedSeriesCurves& curves);
+double low_pitch_exponent_kq(const DuctedSeriesCurves& curves);
 
 // A propeller in its nozzle (SI).
 struct DuctedPropellerParams {
