@@ -17,8 +17,7 @@ double command_at(const std::vector<CommandPoint>& schedule, double t) {
 
 Propulsion::Propulsion(const SimOptions& opt, const std::optional<ShipPhysics>& ship, double dt,
                        int control_every)
-    : model_{opt.vessel, opt.autopilot, &BSeries::standard(), ship, opt.hull.shaft_depth,
-             dt,         control_every} {
+    : model_{opt.vessel, opt.autopilot, ship, opt.hull.shaft_depth, dt, control_every} {
   // Actuators trimmed for steady speed in open water.
   const double u0 = opt.run.initial_speed;
   const double t_shaft = balancing_shaft_thrust(open_water_resistance(u0), u0);
@@ -63,9 +62,8 @@ double Propulsion::advance_speed(double u) const {
 double Propulsion::solve_pitch(double thrust, double rpm, double u_a) const {
   const AutopilotParams& ap = model_.autopilot;
   auto f = [&](double pd) {
-    const double T = model_.ship
-                         ? model_.ship->shaft_thrust(rpm, pd, u_a)
-                         : shared_shaft_thrust(model_.vessel, *model_.bseries, rpm, pd, u_a);
+    const double T = model_.ship ? model_.ship->shaft_thrust(rpm, pd, u_a)
+                                 : shared_shaft_thrust(model_.vessel, rpm, pd, u_a);
     return T - thrust;
   };
   double lo = ap.pd_min, hi = ap.pd_max;
@@ -132,7 +130,7 @@ Vec6 Propulsion::load(const HullState& s, const Vec3& current_b) {
     state_.rudder_xyn = p.rudder;
     state_.has_shafts = true;
   } else {
-    xyn = shared_propulsion_force(model_.vessel, *model_.bseries, state_.actuators, v.x());
+    xyn = shared_propulsion_force(model_.vessel, state_.actuators, v.x());
   }
   const double z = model_.shaft_depth;
   Vec6 tau;

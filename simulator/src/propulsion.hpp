@@ -8,7 +8,6 @@
 
 #include <optional>
 
-#include "iceload/estimator/bseries.hpp"
 #include "iceload/simulator/options.hpp"
 #include "iceload/simulator/state.hpp"
 #include "ship_physics.hpp"
@@ -19,11 +18,10 @@ namespace iceload::sim {
 struct PropulsionModel {
   VesselParams vessel;
   AutopilotParams autopilot;
-  const BSeries* bseries = nullptr;  // the open-water propeller curves (estimator model)
-  std::optional<ShipPhysics> ship;   // the independent truth (absent: the estimator's model)
-  double shaft_depth = 0.0;          // m below CO
-  double dt = 0.01;                  // s, one substep
-  int control_every = 10;            // substeps per controller update
+  std::optional<ShipPhysics> ship;  // the independent truth (absent: the estimator's model)
+  double shaft_depth = 0.0;         // m below CO
+  double dt = 0.01;                 // s, one substep
+  int control_every = 10;           // substeps per controller update
 };
 
 struct PropulsionControlState {

@@ -5,8 +5,8 @@
 // ship_physics.hpp.
 #pragma once
 
-#include "iceload/estimator/bseries.hpp"
-#include "iceload/estimator/load_models.hpp"
+#include "iceload/estimator/propulsion_state.hpp"
+#include "iceload/estimator/vessel.hpp"
 
 namespace iceload::sim {
 
@@ -14,11 +14,9 @@ namespace iceload::sim {
 Vec3 shared_hull_force(const VesselParams& V, double u, double v, double psi_dot);
 // Eqs. (37)–(38) at the relative wind speed and the angle it comes from (rad, from the bow).
 Vec3 shared_wind_force(const VesselParams& V, double speed, double from_angle);
-// Eqs. (34)–(35): X, Y, N of both propeller–rudder units.
-Vec3 shared_propulsion_force(const VesselParams& V, const BSeries& bseries,
-                             const PropulsionState& act, double u);
+// Eqs. (34)–(35): X, Y, N of both propeller–rudder units (the open B-series).
+Vec3 shared_propulsion_force(const VesselParams& V, const PropulsionState& act, double u);
 // Thrust of one shaft (N) at rpm, pitch ratio and advance speed (the open B-series).
-double shared_shaft_thrust(const VesselParams& V, const BSeries& bseries, double rpm, double pd,
-                           double u_a);
+double shared_shaft_thrust(const VesselParams& V, double rpm, double pd, double u_a);
 
 }  // namespace iceload::sim

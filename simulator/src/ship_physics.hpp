@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "iceload/estimator/load_models.hpp"
+#include "iceload/estimator/propulsion_state.hpp"
 #include "iceload/simulator/ducted_propeller.hpp"
 #include "iceload/simulator/holtrop.hpp"
 #include "iceload/simulator/options.hpp"

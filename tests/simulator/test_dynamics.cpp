@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "iceload/estimator/bseries.hpp"
+#include "iceload/estimator/load_models.hpp"
 #include "iceload/simulator/run.hpp"
 #include "sim_support.hpp"
 #include "simulator/src/hull_forces.hpp"

@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "iceload/estimator/bseries.hpp"
 #include "iceload/estimator/error.hpp"
+#include "iceload/estimator/load_models.hpp"
 #include "sim_support.hpp"
 #include "simulator/src/field_streaming.hpp"
 #include "simulator/src/hull_forces.hpp"
@@ -135,7 +137,7 @@ TEST(WorldComponents, SolvePitchInvertsThePropellerThrust) {
     ASSERT_GT(pd, m.autopilot.pd_min);
     ASSERT_LT(pd, m.autopilot.pd_max);
     const double t =
-        propeller_thrust(m.vessel.propulsion, m.vessel.env, *m.bseries, 150.0, pd, 5.0);
+        propeller_thrust(m.vessel.propulsion, m.vessel.env, BSeries::standard(), 150.0, pd, 5.0);
     // 40 bisections of the pitch range: 2.4 / 2⁴⁰ in P/D, far below 1 N of thrust.
     EXPECT_NEAR(t, thrust, 1.0) << thrust;
   }

@@ -7,16 +7,10 @@
 
 #include "iceload/estimator/bseries.hpp"
 #include "iceload/estimator/geometry.hpp"
+#include "iceload/estimator/propulsion_state.hpp"
 #include "iceload/estimator/vessel.hpp"
 
 namespace iceload {
-
-// Shaft and rudder commands as logged: index 0 is port, 1 is starboard.
-struct PropulsionState {
-  std::array<double, 2> rpm{0.0, 0.0};     // rev/min, negative astern
-  std::array<double, 2> pd{0.0, 0.0};      // pitch ratio P/D, negative for reversed pitch
-  std::array<double, 2> rudder{0.0, 0.0};  // rad, positive turns the ship to starboard
-};
 
 // One propeller–rudder unit at an operating point (eq. (34) and the actuator-disk inflow).
 struct PropellerUnit {

@@ -16,7 +16,7 @@
 
 #include "iceload/estimator/geodetic.hpp"
 #include "iceload/estimator/geometry.hpp"
-#include "iceload/estimator/load_models.hpp"
+#include "iceload/estimator/propulsion_state.hpp"
 #include "iceload/estimator/vessel.hpp"
 #include "iceload/simulator/random.hpp"
 #include "iceload/simulator/state.hpp"

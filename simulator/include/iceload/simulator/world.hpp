@@ -32,7 +32,7 @@
 
 #include <Eigen/Geometry>
 
-#include "iceload/estimator/load_models.hpp"
+#include "iceload/estimator/propulsion_state.hpp"
 #include "iceload/simulator/options.hpp"
 #include "iceload/simulator/state.hpp"
 
