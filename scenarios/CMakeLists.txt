@@ -50,7 +50,7 @@ endif()
 
 file(GLOB ICELOAD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(NOT ICELOAD_BUILD_SIMULATOR)
-  list(FILTER ICELOAD_CLI_SOURCES EXCLUDE REGEX "cmd_(simulate|run|score)\\.cpp$")
+  list(FILTER ICELOAD_CLI_SOURCES EXCLUDE REGEX "cmd_(simulate|run|score|budget|ship)\\.cpp$")
 endif()
 add_executable(iceload ${ICELOAD_CLI_SOURCES})
 iceload_target_defaults(iceload)
