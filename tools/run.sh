@@ -3,7 +3,7 @@
 # (scenarios/library/oden_miz.toml, Oden transiting the marginal ice zone for 2800 s) through the
 # closed loop — simulate, calibrate, estimate with the paper pipeline, score against the truth,
 # then (--compare) estimate and score the same log with paper, aided and aided --smooth, and write
-# the HTML report. About 5 minutes on this 2-core machine after the build (4 min 46 s measured).
+# the HTML report. About 5 minutes on this 2-core machine after the build (4 min 17 s measured).
 # Results: runs/oden_miz/ (report/index.html, metrics.json, estimate.csv, compare/, truth/, sensors/)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
