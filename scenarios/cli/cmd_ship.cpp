@@ -69,50 +69,32 @@ void ship(const ShipArgs& a) {
   f.width = 1400;
   f.height = 600;
   f.columns = 2;
+  // One curve over the speeds: the truth solid blue, the told model dashed orange.
+  const render::Rgb truth_color{0.0, 0.3, 0.7}, told_color{0.85, 0.33, 0.1};
+  auto curve = [&](std::string label, const std::vector<double>& y, render::Rgb color,
+                   bool dashed) {
+    render::Series c;
+    c.label = std::move(label);
+    c.x = u_axis;
+    c.y = y;
+    c.color = color;
+    c.width = 2.0;
+    c.dashed = dashed;
+    return c;
+  };
   render::Panel r{"Resistance", "u (m/s)", "R (kN)", {}, {}, {}};
-  r.series.push_back({"truth: Holtrop-Mennen 1982",
-                      u_axis,
-                      r_true,
-                      {0.0, 0.3, 0.7},
-                      2.0,
-                      false,
-                      render::SeriesStyle::line,
-                      {}});
-  r.series.push_back({"told: eq. (36)",
-                      u_axis,
-                      r_told,
-                      {0.85, 0.33, 0.1},
-                      2.0,
-                      true,
-                      render::SeriesStyle::line,
-                      {}});
+  r.series = {curve("truth: Holtrop-Mennen 1982", r_true, truth_color, false),
+              curve("told: eq. (36)", r_told, told_color, true)};
   render::Panel p{
       "At the truth's self-propulsion pitch", "u (m/s)", "surge force (kN)", {}, {}, {}};
-  p.series.push_back({"truth: R = (1 - t) 2T",
-                      u_axis,
-                      r_true,
-                      {0.0, 0.3, 0.7},
-                      2.0,
-                      false,
-                      render::SeriesStyle::line,
-                      {}});
-  p.series.push_back({"told thrust at that pitch, eq. (35)",
-                      u_axis,
-                      t_told_net,
-                      {0.85, 0.33, 0.1},
-                      2.0,
-                      true,
-                      render::SeriesStyle::line,
-                      {}});
-  p.series.push_back({"told false ice load X",
-                      u_axis,
-                      false_x,
-                      {0.5, 0.0, 0.5},
-                      2.0,
-                      false,
-                      render::SeriesStyle::line,
-                      {}});
-  p.series.push_back({"", {}, {0.0}, {0.4, 0.4, 0.4}, 0.8, false, render::SeriesStyle::hline, {}});
+  render::Series zero;
+  zero.y = {0.0};
+  zero.color = {0.4, 0.4, 0.4};
+  zero.width = 0.8;
+  zero.style = render::SeriesStyle::hline;
+  p.series = {curve("truth: R = (1 - t) 2T", r_true, truth_color, false),
+              curve("told thrust at that pitch, eq. (35)", t_told_net, told_color, true),
+              curve("told false ice load X", false_x, {0.5, 0.0, 0.5}, false), zero};
   f.panels = {r, p};
   render::write_png(f, a.figure);
   fmt::print("figure: {}\n", a.figure);

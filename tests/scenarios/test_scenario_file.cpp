@@ -44,12 +44,8 @@ sigma_heading_deg = 0.5
   EXPECT_EQ(to_string(s.calibration), "closed-form");
 }
 
-TEST(ScenarioFile, TruthVesselOverridesAndImuLayout) {
-  const Scenario s = parse_scenario_text(R"(
-[vessel]
-name = "oden"
-[vessel.ship]
-mass = 12.0e6
+// Three IMUs of a scenario's [[vessel.imu]] layout.
+const char* const kThreeImus = R"(
 [[vessel.imu]]
 file = "sensors/imu1.csv"
 lever_arm = [10, 0, 0]
@@ -59,10 +55,14 @@ lever_arm = [-10, 5, 2]
 [[vessel.imu]]
 file = "sensors/imu3.csv"
 lever_arm = [0, -8, 4]
-[[vessel.imu]]
-file = "sensors/imu4.csv"
-lever_arm = [30, 3, -3]
-)",
+)";
+
+TEST(ScenarioFile, TruthVesselOverridesAndImuLayout) {
+  const Scenario s = parse_scenario_text(std::string("[vessel]\nname = \"oden\"\n[vessel.ship]\n"
+                                                     "mass = 12.0e6\n") +
+                                             kThreeImus +
+                                             "[[vessel.imu]]\nfile = \"sensors/imu4.csv\"\n"
+                                             "lever_arm = [30, 3, -3]\n",
                                          "v.toml");
   EXPECT_EQ(s.sim.vessel.ship.mass, 12.0e6);
   EXPECT_EQ(s.sim.vessel.imus[0].lever_arm_b, Vec3(10, 0, 0));
@@ -100,17 +100,7 @@ TEST(ScenarioFile, TheToldSeakeepingIsTheStabilityBookletsNotTheHulls) {
 }
 
 TEST(ScenarioFile, TheSharedTruthModelTellsTheTrueLayoutAndTheSurveyErrorIsSeeded) {
-  const std::string layout = R"(
-[[vessel.imu]]
-file = "sensors/imu1.csv"
-lever_arm = [10, 0, 0]
-[[vessel.imu]]
-file = "sensors/imu2.csv"
-lever_arm = [-10, 5, 2]
-[[vessel.imu]]
-file = "sensors/imu3.csv"
-lever_arm = [0, -8, 4]
-)";
+  const std::string layout = kThreeImus;
   const Scenario shared =
       parse_scenario_text(layout + "[truth]\nmodel = \"estimator\"\n", "v.toml");
   EXPECT_EQ(shared.told.imus[1].lever_arm_b, Vec3(-10, 5, 2));
