@@ -23,3 +23,15 @@ target_link_libraries(iceload_estimator
 install(TARGETS iceload_estimator EXPORT iceloadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# iceload::identification — open-water identification by nonlinear least squares (Ceres).
+# Not part of the installed package: it is the `iceload identify` command's and the closed loop's.
+find_package(Ceres REQUIRED)
+file(GLOB ICELOAD_IDENTIFICATION_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/identification/src/*.cpp)
+add_library(iceload_identification ${ICELOAD_IDENTIFICATION_SOURCES})
+add_library(iceload::identification ALIAS iceload_identification)
+iceload_target_defaults(iceload_identification)
+target_include_directories(iceload_identification PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/identification/include>)
+target_link_libraries(iceload_identification PUBLIC iceload::estimator PRIVATE Ceres::ceres fmt::fmt)

@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev            # linear algebra
+  libceres-dev             # least squares of `iceload identify`
   libbullet-dev            # rigid-body contacts (ships bullet-float64.pc)
   libtomlplusplus-dev      # vessel.toml / scenario files
   libcli11-dev             # the iceload command line

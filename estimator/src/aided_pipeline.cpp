@@ -91,6 +91,8 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
     : vessel_(vessel),
       opt_(options.aided),
       bseries_(BSeries::standard()),
+      model_(vessel.model_uncertainty.present ? vessel.model_uncertainty
+                                              : told_model_prior(vessel)),
       wls_(lever_arms(vessel), accel_sigmas(vessel, options.aided), options.max_condition),
       body_(rigid_body_model(vessel)),
       dofs_{true, true, false, vessel.seakeeping.present, false, true},
@@ -127,6 +129,40 @@ AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Ve
   L.hydro = Vec4(hydro.x(), hydro.y(), roll.restoring + roll.damping, hydro.z());
   L.wind = Vec4(wind.x(), wind.y(), roll.wind, wind.z());
   return L;
+}
+
+// Σ_load = J Σ_θ Jᵀ with J = ∂(prop + hydro)/∂θ by central differences in each parameter, at
+// a step of 10⁻³ of its σ (the loads are smooth in every parameter; the step only has to stay
+// inside the parser's range, which it does for σ below a thousandth of the range).
+Vec4 AidedPipeline::model_variance(const Vec3& v_b, const Vec3& omega_b, const Vec3& euler) const {
+  const auto m = static_cast<Eigen::Index>(model_.names.size());
+  if (m == 0) return Vec4::Zero();
+  const double u = v_b.x(), v = v_b.y();
+  const double psi_dot = (T_euler(euler) * omega_b).z();
+  auto loads = [&](const VesselParams& p) {
+    return Vec3(propulsion_load(p, bseries_, propulsion_->state, u).tau +
+                hydrodynamic_load(p, u, v, psi_dot));
+  };
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
+  VesselParams p = vessel_;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const std::string& key = model_.names[static_cast<size_t>(k)];
+    const double x0 = model_parameter(vessel_, key);
+    const double h = std::max(1e-3 * std::sqrt(model_.covariance(k, k)), 1e-9 * std::abs(x0));
+    if (!(h > 0.0)) {
+      J.col(k).setZero();
+      continue;
+    }
+    double& x = model_parameter(p, key);
+    x = x0 + h;
+    const Vec3 plus = loads(p);
+    x = x0 - h;
+    const Vec3 minus = loads(p);
+    x = x0;
+    J.col(k) = (plus - minus) / (2.0 * h);
+  }
+  const Vec3 var = (J * model_.covariance * J.transpose()).diagonal();
+  return {var(0), var(1), 0.0, var(2)};  // roll: [seakeeping] is not among the parameters
 }
 
 // ∂(load)/∂δx by central differences in (a_b, v_b, ω_b), chained with δa_b = [g_b]× δθ − δb_a,
@@ -375,9 +411,12 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
         load_jacobians(out.a_b, alpha_b, out.v_b, omega_b, euler, R_nb, ins_.a_b_jacobian());
     const LoadJacobians::Mat J = jacobians_.residual();
     slow_variance_ = (J * ins_.P() * J.transpose()).diagonal();
+    model_variance_ = model_variance(out.v_b, omega_b, euler);
     if (keep_history_) {
       node_jacobians_.resize(static_cast<size_t>(jacobian_node_));
       node_jacobians_.back() = jacobians_;
+      node_model_variance_.resize(static_cast<size_t>(jacobian_node_));
+      node_model_variance_.back() = model_variance_;
     }
   }
   if (keep_history_) rows_.push_back({jacobian_node_ - 1, Vec4(var(0), var(1), var(3), var(5))});
@@ -385,8 +424,9 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
   for (size_t j = 0; j < kLoadDofs.size(); ++j) {
     const int i = kLoadDofs[j];
     if (!dofs_[static_cast<size_t>(i)]) continue;
-    out.ice_sigma(i) =
-        std::sqrt(out.ice_sigma(i) * out.ice_sigma(i) + slow_variance_(static_cast<int>(j)));
+    const double slow = slow_variance_(static_cast<int>(j)) + model_variance_(static_cast<int>(j));
+    out.ice_sigma(i) = std::sqrt(out.ice_sigma(i) * out.ice_sigma(i) + slow);
+    out.ice_sigma_slow(i) = std::sqrt(slow);
   }
   out.nis_gnss = nis_gnss_;
   out.nis_heading = nis_heading_;
@@ -420,7 +460,7 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
   std::vector<int> est;  // indices into (X, Y, K, N)
   for (size_t j = 0; j < kLoadDofs.size(); ++j)
     if (dofs_[static_cast<size_t>(kLoadDofs[j])]) est.push_back(static_cast<int>(j));
-  std::array<int, 4> c_inertia{}, c_prop{}, c_hydro{}, c_wind{}, c_ice{}, c_sigma{};
+  std::array<int, 4> c_inertia{}, c_prop{}, c_hydro{}, c_wind{}, c_ice{}, c_sigma{}, c_slow{};
   for (int j : est) {
     const std::string d = kLoadDofNames[static_cast<size_t>(j)];
     c_inertia[j] = col("inertia_" + d);
@@ -429,6 +469,7 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     c_wind[j] = col("wind_" + d);
     c_ice[j] = col("ice_" + d);
     c_sigma[j] = col("ice_sigma_" + d);
+    c_slow[j] = col("ice_sigma_slow_" + d);
   }
   const int c_flags = col("flags");
   const int c_t = col("t"), c_n = col("n"), c_roll = col("roll"), c_u = col("u"), c_p = col("p"),
@@ -501,7 +542,8 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     const Vec4 d_inertia = J.inertia * e, d_prop = J.prop * e, d_hydro = J.hydro * e;
     if (rec.node != slow_node) {  // the INS part of the uncertainty, once per node
       const LoadJacobians::Mat Jr = J.residual();
-      slow = (Jr * node.P * Jr.transpose()).diagonal();
+      slow = (Jr * node.P * Jr.transpose()).diagonal().cwiseMax(0.0) +
+             node_model_variance_[static_cast<size_t>(rec.node)];
       slow_node = rec.node;
     }
     for (int j : est) {
@@ -510,7 +552,8 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
       row[c_prop[j]] += d_prop(j);
       row[c_hydro[j]] += d_hydro(j);
       row[c_ice[j]] = loads[i].load(k);
-      row[c_sigma[j]] = std::sqrt(loads[i].sigma(k) * loads[i].sigma(k) + std::max(0.0, slow(j)));
+      row[c_sigma[j]] = std::sqrt(loads[i].sigma(k) * loads[i].sigma(k) + slow(j));
+      row[c_slow[j]] = std::sqrt(slow(j));
     }
     if (node.fallback || loads[i].fallback) {
       if (loads[i].fallback) health_.record("load smoother", row[c_t]);

@@ -24,8 +24,11 @@ PropulsionLoad propulsion_load(const VesselParams& vessel, const BSeries& bserie
   for (int k = 0; k < 2; ++k) {
     PropellerUnit& unit = load.unit[k];
     unit.advance_speed = (1.0 - p.wake_fraction) * u;
-    unit.thrust =
-        propeller_thrust(p, vessel.env, bseries, cmd.rpm[k], cmd.pd[k], unit.advance_speed);
+    // The effective pitch (equal to the logged one with the paper's δ = 0).
+    const double pd = cmd.pd[k];
+    const double pd_eff =
+        p.pitch_offset == 0.0 ? pd : sign_of(pd) * std::max(std::abs(pd) - p.pitch_offset, 0.0);
+    unit.thrust = propeller_thrust(p, vessel.env, bseries, cmd.rpm[k], pd_eff, unit.advance_speed);
     // Actuator-disk slipstream and rudder inflow (paper-notes, erratum of eq. (34)).
     const double ua = unit.advance_speed;
     const double disk = 8.0 * std::abs(unit.thrust) / (rho * kPi * p.diameter * p.diameter);
@@ -72,7 +75,10 @@ Vec3 hydrodynamic_load(const VesselParams& vessel, double u, double v, double ps
   const double Xu = -ship.surge_mass() / h.surge_time_constant;
   const double Yv = -ship.sway_mass() / h.sway_time_constant;
   const double Nr = -ship.yaw_inertia() / h.yaw_time_constant;
-  return {-0.5 * rho * h.wetted_surface * (1.0 + h.form_factor) * cf * std::abs(u) * u + Xu * u,
+  // The wave-making term C_W Fn² (zero in the paper's model).
+  const double fn2 = u * u / (vessel.env.gravity * ship.length_waterline);
+  const double c_total = (1.0 + h.form_factor) * cf + h.wave_resistance * fn2;
+  return {-0.5 * rho * h.wetted_surface * c_total * std::abs(u) * u + Xu * u,
           0.5 * rho * h.lateral_area * cdy * U2 + Yv * v,
           0.5 * ship.length_overall * rho * h.lateral_area * cdz * U2 + Nr * psi_dot};
 }

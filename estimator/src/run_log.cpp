@@ -317,6 +317,9 @@ void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<d
     for (int i = 0; i < 6; ++i) {
       if (layout.dofs[i]) row.push_back(e.ice_sigma(i));
     }
+    for (int i = 0; i < 6; ++i) {
+      if (layout.dofs[i]) row.push_back(e.ice_sigma_slow(i));
+    }
     row.push_back(e.nis_gnss);
     row.push_back(e.nis_heading);
     row.push_back(e.nis_load);

@@ -91,6 +91,19 @@ void TomlTable::read(std::string_view key, std::vector<double>& value, double mi
   value = std::move(out);
 }
 
+void TomlTable::read(std::string_view key, std::vector<std::string>& value) {
+  const toml::node* node = find(key);
+  if (!node) return;
+  const toml::array* arr = node->as_array();
+  if (!arr) fail(key, "expected an array of strings");
+  std::vector<std::string> out;
+  for (const toml::node& e : *arr) {
+    if (!e.is_string()) fail(key, "expected an array of strings");
+    out.push_back(*e.value<std::string>());
+  }
+  value = std::move(out);
+}
+
 void TomlTable::require(std::string_view key) const {
   if (!table_.contains(key)) {
     throw InputError(

@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "iceload/estimator/model_parameters.hpp"
 #include "iceload/estimator/toml_reader.hpp"
 
 namespace iceload {
@@ -21,7 +25,51 @@ VesselParams oden_vessel() {
   return v;
 }
 
-namespace {}  // namespace
+namespace {
+
+// [model_uncertainty]: parameters (keys of model_parameters()), sigma, and the correlation
+// matrix row by row (n × n numbers, symmetric, unit diagonal).
+void read_model_uncertainty(TomlTable& root, VesselParams& v) {
+  TomlTable t = root.table("model_uncertainty");
+  ModelUncertainty& u = v.model_uncertainty;
+  u.present = true;
+  u.source = "identified";
+  t.require("parameters");
+  t.require("sigma");
+  t.read("source", u.source);
+  t.read("parameters", u.names);
+  std::vector<double> sigma, corr;
+  t.read("sigma", sigma, 0.0, 1e9);
+  const size_t n = u.names.size();
+  for (const std::string& name : u.names)
+    if (!model_parameter_info(name)) {
+      std::string known;
+      for (const ModelParameterInfo& p : model_parameters())
+        known += (known.empty() ? "" : ", ") + std::string(p.key);
+      t.fail("parameters", fmt::format("unknown parameter '{}' (known: {})", name, known));
+    }
+  if (sigma.size() != n)
+    t.fail("sigma", fmt::format("{} values for {} parameters", sigma.size(), n));
+  if (t.has("correlation")) {
+    t.read("correlation", corr, -1.0, 1.0);
+    if (corr.size() != n * n)
+      t.fail("correlation",
+             fmt::format("{} values, expected {} × {} = {}", corr.size(), n, n, n * n));
+  }
+  const auto N = static_cast<Eigen::Index>(n);
+  u.covariance = Eigen::MatrixXd::Zero(N, N);
+  for (Eigen::Index i = 0; i < N; ++i)
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const double r = corr.empty() ? (i == j ? 1.0 : 0.0) : corr[static_cast<size_t>(i * N + j)];
+      if (i == j && std::abs(r - 1.0) > 1e-9) t.fail("correlation", "the diagonal must be 1");
+      if (!corr.empty() && std::abs(r - corr[static_cast<size_t>(j * N + i)]) > 1e-9)
+        t.fail("correlation", "must be symmetric");
+      u.covariance(i, j) = r * sigma[static_cast<size_t>(i)] * sigma[static_cast<size_t>(j)];
+    }
+  t.finish();
+}
+
+}  // namespace
 
 void read_vessel_model(TomlTable& root, VesselParams& v) {
   TomlTable env = root.table("environment");
@@ -47,6 +95,7 @@ void read_vessel_model(TomlTable& root, VesselParams& v) {
   TomlTable hydro = root.table("hydrodynamics");
   hydro.read("wetted_surface", v.hydro.wetted_surface, 0.0, 1e5);
   hydro.read("form_factor", v.hydro.form_factor, 0.0, 2.0);
+  hydro.read("wave_resistance_coefficient", v.hydro.wave_resistance, 0.0, 1.0);
   hydro.read("lateral_area", v.hydro.lateral_area, 0.0, 1e5);
   hydro.read("crossflow_drag", v.hydro.crossflow_drag, 0.0, 5.0);
   hydro.read("yaw_drag", v.hydro.yaw_drag, 0.0, 5.0);
@@ -78,6 +127,7 @@ void read_vessel_model(TomlTable& root, VesselParams& v) {
   prop.read("rudder_drag_min", p.rudder_drag_min, 0.0, 2.0);
   prop.read("rudder_drag_max", p.rudder_drag_max, 0.0, 5.0);
   prop.read("rudder_inflow_factor", p.rudder_inflow_factor, 0.0, 2.0);
+  prop.read("pitch_offset", p.pitch_offset, -0.5, 0.5);
   prop.finish();
 
   if (root.has("seakeeping")) {
@@ -97,6 +147,7 @@ void read_vessel_model(TomlTable& root, VesselParams& v) {
     sk.read("wind_centre_height", k.wind_centre_height, -50.0, 100.0);
     sk.finish();
   }
+  if (root.has("model_uncertainty")) read_model_uncertainty(root, v);
   TomlTable gnss = root.table("gnss");
   gnss.read_vec3("lever_arm", v.gnss.lever_arm_b);
   if (gnss.has("origin")) {
@@ -181,6 +232,8 @@ std::string vessel_to_toml(const VesselParams& v) {
   const HydroParams& h = v.hydro;
   fmt::format_to(out, "[hydrodynamics]\nwetted_surface = {}\nform_factor = {}\n", h.wetted_surface,
                  h.form_factor);
+  if (h.wave_resistance != 0.0)
+    fmt::format_to(out, "wave_resistance_coefficient = {}\n", h.wave_resistance);
   fmt::format_to(out, "lateral_area = {}\ncrossflow_drag = {}\nyaw_drag = {}\n", h.lateral_area,
                  h.crossflow_drag, h.yaw_drag);
   fmt::format_to(out, "surge_time_constant = {}\nsway_time_constant = {}\n", h.surge_time_constant,
@@ -197,8 +250,10 @@ std::string vessel_to_toml(const VesselParams& v) {
                  p.thrust_deduction, p.shaft_y);
   fmt::format_to(out, "rudder_x = {}\nrudder_area = {}\nrudder_lift_slope = {}\n", p.rudder_x,
                  p.rudder_area, p.rudder_lift_slope);
-  fmt::format_to(out, "rudder_drag_min = {}\nrudder_drag_max = {}\nrudder_inflow_factor = {}\n\n",
+  fmt::format_to(out, "rudder_drag_min = {}\nrudder_drag_max = {}\nrudder_inflow_factor = {}\n",
                  p.rudder_drag_min, p.rudder_drag_max, p.rudder_inflow_factor);
+  if (p.pitch_offset != 0.0) fmt::format_to(out, "pitch_offset = {}\n", p.pitch_offset);
+  fmt::format_to(out, "\n");
   const Vec3& g = v.gnss.lever_arm_b;
   if (v.seakeeping.present) {
     const SeakeepingParams& k = v.seakeeping;
@@ -209,6 +264,28 @@ std::string vessel_to_toml(const VesselParams& v) {
                    k.roll_inertia, k.pitch_inertia, k.added_inertia_roll, k.added_inertia_pitch,
                    k.gm_transverse, k.roll_damping_ratio, k.roll_drag_coefficient, k.shaft_depth,
                    k.wind_centre_height);
+  }
+  if (v.model_uncertainty.present) {
+    const ModelUncertainty& u = v.model_uncertainty;
+    const auto n = u.covariance.rows();
+    fmt::format_to(out, "[model_uncertainty]\nsource = \"{}\"\nparameters = [", u.source);
+    for (Eigen::Index i = 0; i < n; ++i)
+      fmt::format_to(out, "{}\"{}\"", i ? ", " : "", u.names[static_cast<size_t>(i)]);
+    fmt::format_to(out, "]\nsigma = [");
+    const Eigen::VectorXd sd = u.covariance.diagonal().cwiseSqrt();
+    for (Eigen::Index i = 0; i < n; ++i)
+      fmt::format_to(out, "{}{}", i ? ", " : "", sd(i));
+    fmt::format_to(out, "]\n# correlation matrix, row by row\ncorrelation = [");
+    for (Eigen::Index i = 0; i < n; ++i) {
+      fmt::format_to(out, "\n ");
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double r = i == j                       ? 1.0
+                         : sd(i) > 0.0 && sd(j) > 0.0 ? u.covariance(i, j) / (sd(i) * sd(j))
+                                                      : 0.0;
+        fmt::format_to(out, " {:.6f},", std::clamp(r, -1.0, 1.0));
+      }
+    }
+    fmt::format_to(out, "\n]\n\n");
   }
   fmt::format_to(out, "[gnss]\nlever_arm = [{}, {}, {}]\n", g.x(), g.y(), g.z());
   if (v.gnss.has_origin) {

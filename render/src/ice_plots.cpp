@@ -264,9 +264,12 @@ std::vector<double> score_cutoffs(const RunData& run) {
 std::vector<ShownEstimate> shown_estimates(const RunData& run) {
   std::vector<ShownEstimate> out;
   for (const ComparedRun& c : run.compared) {
-    const Rgb color = c.name == "paper"   ? colors::orange
-                      : c.name == "aided" ? colors::estimate
-                                          : colors::green;
+    const Rgb color = c.name == "paper"                 ? colors::orange
+                      : c.name == "aided"               ? colors::estimate
+                      : c.name == "smoothed"            ? colors::green
+                      : c.name == "aided_identified"    ? colors::purple
+                      : c.name == "smoothed_identified" ? colors::brown
+                                                        : colors::error;
     out.push_back({c.metrics && !c.metrics->pipeline.empty() ? c.metrics->pipeline : c.name,
                    &c.estimate, color});
   }

@@ -47,6 +47,11 @@ std::string metrics_json(const Metrics& s) {
                            {"nees", d.consistency.nees},
                            {"coverage_2sigma", d.consistency.coverage},
                            {"mean_sigma", d.consistency.mean_sigma}};
+      if (d.consistency.windows > 0) {
+        dj["consistency"]["mean_window_s"] = d.consistency.mean_window;
+        dj["consistency"]["windows"] = d.consistency.windows;
+        dj["consistency"]["nees_of_means"] = d.consistency.nees_of_means;
+      }
     }
     j["dofs"][d.dof] = dj;
   }
@@ -59,6 +64,13 @@ std::string metrics_json(const Metrics& s) {
                            {"load", p.load},
                            {"mean_est_surge", p.mean_est_surge},
                            {"mean_true_surge", p.mean_true_surge}};
+  if (const IdentificationMetrics& id = s.identification; id.available) {
+    j["identification"] = {{"ice_free_precision", id.precision},
+                           {"ice_free_recall", id.recall},
+                           {"true_ice_free_s", id.true_ice_free},
+                           {"detected_ice_free_s", id.detected_ice_free},
+                           {"fit_seconds", id.fit_seconds}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -114,6 +126,11 @@ DofMetrics read_dof(const json& d, const char* dof) {
   if (const json* c = member(d, "consistency"); c && c->is_object()) {
     m.consistency = {true, number(*c, "cutoff_hz"), number(*c, "nees"),
                      number(*c, "coverage_2sigma"), number(*c, "mean_sigma")};
+    if (member(*c, "windows")) {
+      m.consistency.mean_window = number(*c, "mean_window_s");
+      m.consistency.windows = static_cast<long>(number(*c, "windows"));
+      m.consistency.nees_of_means = number(*c, "nees_of_means");
+    }
   }
   return m;
 }
@@ -160,6 +177,14 @@ Metrics read_metrics(const fs::path& file) {
   const json& p = pc ? *pc : none;
   m.palmer_croasdale = {triple(p, "thickness"), triple(p, "load"), number(p, "mean_est_surge"),
                         number(p, "mean_true_surge")};
+  if (const json* id = member(j, "identification"); id && id->is_object()) {
+    m.identification = {true,
+                        number(*id, "ice_free_precision"),
+                        number(*id, "ice_free_recall"),
+                        number(*id, "true_ice_free_s"),
+                        number(*id, "detected_ice_free_s"),
+                        number(*id, "fit_seconds")};
+  }
   return m;
 }
 

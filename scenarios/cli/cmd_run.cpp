@@ -67,7 +67,7 @@ void run(const RunArgs& a) {
   const scenarios::ClosedLoopResult r = scenarios::run_closed_loop(s, dir, cb);
   // The three pipelines on the same log, before the report (which overlays them).
   std::vector<scenarios::ComparedEstimate> compared;
-  if (a.compare) compared = scenarios::compare_pipelines(s, dir, r.told, cb);
+  if (a.compare) compared = scenarios::compare_pipelines(s, dir, r.told, r.identified, cb);
   bar.reset();
   if (!a.no_report) {
     if (!a.quiet) fmt::print(stderr, "report ...\n");

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   iceload::cli::add_estimate_command(app);
   iceload::cli::add_calibrate_command(app);
   iceload::cli::add_report_command(app);
+  iceload::cli::add_identify_command(app);
 #ifdef ICELOAD_HAVE_SIMULATOR
   iceload::cli::add_simulate_command(app);
   iceload::cli::add_run_command(app);

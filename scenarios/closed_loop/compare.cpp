@@ -32,16 +32,18 @@ const BandScore* find_band(const DofScore& d, double cutoff_hz) {
 
 std::vector<ComparedEstimate> compare_pipelines(const Scenario& s, const fs::path& run_dir,
                                                 const VesselParams& told,
+                                                const std::optional<VesselParams>& identified,
                                                 const ClosedLoopCallbacks& cb) {
   const fs::path root = run_dir / rundir::kCompareDir;
   fs::remove_all(root);
   std::vector<ComparedEstimate> out;
   for (const ComparedPipeline& p : kComparedPipelines) {
+    if (p.identified && !identified) continue;
     if (cb.stage) cb.stage(p.name);
     const fs::path dir = root / p.name;
     fs::create_directories(dir);
     ComparedEstimate c{p.name, p.pipeline, p.smooth, {}, 0.0};
-    if (s.pipeline == p.pipeline && s.smooth == p.smooth) {
+    if (s.pipeline == p.pipeline && s.smooth == p.smooth && s.identify == p.identified) {
       rundir::copy_file_atomic(run_dir / rundir::kEstimateFile, dir / rundir::kEstimateFile);
     } else {
       EstimateRequest request;
@@ -50,11 +52,14 @@ std::vector<ComparedEstimate> compare_pipelines(const Scenario& s, const fs::pat
       request.smooth = p.smooth;
       request.on_progress = cb.progress;
       request.on_event = cb.event;
-      c.wall = estimate_run_directory(run_dir, told, request, dir / rundir::kEstimateFile).wall;
+      c.wall = estimate_run_directory(run_dir, p.identified ? *identified : told, request,
+                                      dir / rundir::kEstimateFile)
+                   .wall;
     }
     ScoreOptions o = s.score;
     o.pipeline = std::string(to_string(p.pipeline)) + (p.smooth ? " --smooth" : "");
     c.scores = score_estimate(run_dir, dir / rundir::kEstimateFile, o);
+    if (p.identified) c.scores.pipeline += " (identified)";
     write_metrics_json(c.scores, dir / rundir::kMetricsFile);
     out.push_back(std::move(c));
   }
@@ -79,7 +84,7 @@ std::string format_comparison(const std::vector<ComparedEstimate>& compared) {
     for (const BandScore& b : compared.front().scores.dofs.front().bands)
       cutoffs.push_back(b.cutoff_hz);
   }
-  constexpr int kCell = 24;
+  const int kCell = compared.size() > 3 ? 28 : 24;
   fmt::format_to(o,
                  "comparison (compare/): the same log, scored after {:.0f} s; mean error = "
                  "estimate − truth; per band NRMSE / corr\n",

@@ -79,6 +79,11 @@ Scenario parse_scenario_text(std::string_view text, const std::string& source_na
   if (s.calibration_to <= s.calibration_from) {
     est.fail("calibration_to", "must be later than calibration_from");
   }
+  std::string identify = "none";
+  est.read("identify", identify);
+  if (identify != "none" && identify != "open-water")
+    est.fail("identify", fmt::format("unknown '{}' (known: none, open-water)", identify));
+  s.identify = identify == "open-water";
   s.told = sim::told_vessel(s.sim);
   TomlTable told = est.table("vessel");
   const std::string before = vessel_to_toml(s.told);

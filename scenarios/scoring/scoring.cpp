@@ -85,6 +85,13 @@ Scores score_estimate(const fs::path& run_dir, const fs::path& est_path, const S
     for (int i : dofs)
       est_cols.push_back(load_column("ice_sigma", i));
   }
+  const bool has_slow =
+      has_sigma && std::find(header.begin(), header.end(),
+                             load_column("ice_sigma_slow", dofs[0])) != header.end();
+  if (has_slow) {
+    for (int i : dofs)
+      est_cols.push_back(load_column("ice_sigma_slow", i));
+  }
   const rundir::Table est = rundir::read_table(est_path, est_cols);
   const rundir::Table motion = rundir::read_table(run_dir / rundir::kTruthMotionFile, motion_cols);
   const rundir::Table loads = rundir::read_table(run_dir / rundir::kTruthLoadsFile, load_cols);
@@ -153,6 +160,36 @@ Scores score_estimate(const fs::path& run_dir, const fs::path& est_path, const S
       c.nees = nees / m;
       c.coverage = inside / m;
       c.mean_sigma = sum_sigma / m;
+      if (has_slow) {
+        // Means over whole windows: σ² of a mean = mean(σ_slow²) + mean(σ² − σ_slow²) · 1 s / T.
+        const std::vector<double>& slow = est.at(load_column("ice_sigma_slow", dofs[k]));
+        const double T = o.mean_window;
+        c.mean_window = T;
+        double sum_z2 = 0.0;
+        long windows = 0;
+        // Whole windows [t_from + w T, t_from + (w + 1) T) of the scored part.
+        const double t_from = t_est[from];
+        const long n_windows = static_cast<long>(std::floor((t_est[n - 1] - t_from) / T));
+        std::vector<double> err(static_cast<size_t>(std::max(0L, n_windows)), 0.0),
+            s2(err.size(), 0.0), f2(err.size(), 0.0), cnt(err.size(), 0.0);
+        for (size_t q = from; q < n; ++q) {
+          const auto w = static_cast<long>(std::floor((t_est[q] - t_from) / T));
+          if (w < 0 || w >= n_windows) continue;
+          const auto wi = static_cast<size_t>(w);
+          err[wi] += e[q] - truth[q];
+          s2[wi] += slow[q] * slow[q];
+          f2[wi] += std::max(0.0, sigma[q] * sigma[q] - slow[q] * slow[q]);
+          cnt[wi] += 1.0;
+        }
+        for (size_t w = 0; w < err.size(); ++w) {
+          if (cnt[w] == 0.0) continue;
+          const double var_mean = s2[w] / cnt[w] + (f2[w] / cnt[w]) * (1.0 / T);
+          sum_z2 += (err[w] / cnt[w]) * (err[w] / cnt[w]) / var_mean;
+          ++windows;
+        }
+        c.windows = windows;
+        c.nees_of_means = windows > 0 ? sum_z2 / static_cast<double>(windows) : 0.0;
+      }
     }
     s.dofs.push_back(d);
     if (dofs[k] == 0) {
@@ -234,10 +271,14 @@ std::string format_scores(const Scores& s) {
     if (!c.available) continue;
     fmt::format_to(o,
                    "ice_sigma_{}: mean {:.1f} {}, NEES {:.2f} (1 if honest), {:.1f} % within 2σ "
-                   "(both low-passed at {:g} Hz)\n",
+                   "(both low-passed at {:g} Hz)",
                    d.dof, c.mean_sigma / 1e3,
                    d.dof == "X" || d.dof == "Y" || d.dof == "Z" ? "kN" : "kNm", c.nees,
                    100.0 * c.coverage, c.cutoff_hz);
+    if (c.windows > 0)
+      fmt::format_to(o, "; NEES of {:g} s means {:.2f} ({} windows)", c.mean_window,
+                     c.nees_of_means, c.windows);
+    fmt::format_to(o, "\n");
   }
   const MotionScore& m = s.motion;
   fmt::format_to(o,

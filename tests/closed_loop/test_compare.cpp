@@ -57,6 +57,10 @@ TEST(Compare, ThreeEstimatesApartTheRunsOwnUnchangedAndTheTableIsTheMetrics) {
   std::vector<nlohmann::json> metrics;
   for (const ComparedPipeline& p : kComparedPipelines) {
     const fs::path d = dir / "cmp" / "compare" / p.name;
+    if (p.identified) {  // the scenario does not identify its ship: none of these
+      EXPECT_FALSE(fs::exists(d)) << d;
+      continue;
+    }
     ASSERT_TRUE(fs::exists(d / "estimate.csv")) << d;
     ASSERT_TRUE(fs::exists(d / "metrics.json")) << d;
     metrics.push_back(nlohmann::json::parse(test::read_file(d / "metrics.json")));

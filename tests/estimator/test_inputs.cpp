@@ -161,7 +161,16 @@ TEST_F(InputFiles, VesselRoundTrip) {
   v.ship.added_mass_sway = 0.9;
   v.ship.yaw_radius_of_gyration = 25.0;
   v.ship.added_inertia_yaw = 0.4;
-  v.hydro = {2700.0, 0.12, 900.0, 0.55, 0.12, 150.0, 50.0, 30.0, 2e5};
+  v.hydro.wetted_surface = 2700.0;
+  v.hydro.form_factor = 0.12;
+  v.hydro.wave_resistance = 0.004;
+  v.hydro.lateral_area = 900.0;
+  v.hydro.crossflow_drag = 0.55;
+  v.hydro.yaw_drag = 0.12;
+  v.hydro.surge_time_constant = 150.0;
+  v.hydro.sway_time_constant = 50.0;
+  v.hydro.yaw_time_constant = 30.0;
+  v.hydro.min_reynolds = 2e5;
   v.wind = {700.0, 1200.0, 0.7, 0.75, 0.12};
   PropulsionParams& p = v.propulsion;
   p.diameter = 4.5;
@@ -176,6 +185,13 @@ TEST_F(InputFiles, VesselRoundTrip) {
   p.rudder_drag_min = 0.03;
   p.rudder_drag_max = 0.9;
   p.rudder_inflow_factor = 0.6;
+  p.pitch_offset = 0.07;
+  // A covariance over two parameters, correlated.
+  v.model_uncertainty.present = true;
+  v.model_uncertainty.source = "identified";
+  v.model_uncertainty.names = {"propulsion.thrust_deduction", "hydrodynamics.surge_time_constant"};
+  v.model_uncertainty.covariance.resize(2, 2);
+  v.model_uncertainty.covariance << 0.0004, -0.05, -0.05, 100.0;
   v.gnss.lever_arm_b = Vec3(9.0, 0.5, -29.0);
   v.gnss.has_origin = true;
   v.gnss.origin_lat_deg = 78.25;
@@ -198,9 +214,39 @@ TEST_F(InputFiles, VesselRoundTrip) {
   EXPECT_TRUE(back.seakeeping.present);
   EXPECT_EQ(back.seakeeping.gm_transverse, 6.25);
   EXPECT_EQ(back.seakeeping.wind_centre_height, 11.0);
+  EXPECT_EQ(back.hydro.wave_resistance, 0.004);
+  EXPECT_EQ(back.propulsion.pitch_offset, 0.07);
+  ASSERT_TRUE(back.model_uncertainty.present);
+  EXPECT_EQ(back.model_uncertainty.names, v.model_uncertainty.names);
+  // σ to full precision, the correlation (−0.25) to the six decimals the file keeps.
+  EXPECT_NEAR((back.model_uncertainty.covariance - v.model_uncertainty.covariance).norm(), 0.0,
+              1e-6 * 0.02 * 10.0);
   // Without the table, none is written and none is read back.
   EXPECT_FALSE(
       parse_vessel_toml_string(vessel_to_toml(oden_vessel()), "o.toml").seakeeping.present);
+}
+
+TEST_F(InputFiles, ModelUncertaintyNamesKnownParametersAndAMatchingMatrix) {
+  auto with = [&](const std::string& table) {
+    return replace(oden_toml(), "[gnss]", "[model_uncertainty]\n" + table + "\n[gnss]");
+  };
+  const std::string unknown = with("parameters = [\"propulsion.pitch\"]\nsigma = [0.1]\n");
+  const std::string m = vessel_error(unknown);
+  EXPECT_NAMES(m, (dir_ / "vessel.toml").string(), line_of(unknown, "parameters ="),
+               "'model_uncertainty.parameters'");
+  EXPECT_NE(m.find("propulsion.thrust_deduction"), std::string::npos) << m;  // the known ones
+  const std::string two =
+      "parameters = [\"propulsion.thrust_deduction\", "
+      "\"propulsion.wake_fraction\"]\n";
+  EXPECT_NE(vessel_error(with(two + "sigma = [0.1]\n")).find("1 values for 2 parameters"),
+            std::string::npos);
+  EXPECT_NE(vessel_error(with(two + "sigma = [0.1, 0.1]\ncorrelation = [1, 0.5, 0.4, 1]\n"))
+                .find("symmetric"),
+            std::string::npos);
+  EXPECT_NE(vessel_error(with(two + "sigma = [0.1, 0.1]\ncorrelation = [1, 0.5, 0.5]\n"))
+                .find("expected 2 × 2 = 4"),
+            std::string::npos);
+  EXPECT_NE(vessel_error(with("sigma = [0.1]\n")).find("parameters"), std::string::npos);
 }
 
 TEST_F(InputFiles, SeakeepingValuesAndRequiredKeys) {

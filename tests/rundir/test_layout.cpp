@@ -47,8 +47,9 @@ TEST(Layout, EstimateColumnsFollowTheDofsAndTheUncertainty) {
   EXPECT_EQ(paper[paper.size() - 2], "ice_N");
   EXPECT_EQ(paper.back(), "flags");  // numerical health, always last
   const std::vector<std::string> aided = estimate_columns(xyn, true);
-  ASSERT_EQ(aided.size(), paper.size() + 3 + 4);
+  ASSERT_EQ(aided.size(), paper.size() + 3 + 3 + 4);
   EXPECT_EQ(aided[paper.size() - 1], "ice_sigma_X");
+  EXPECT_EQ(aided[paper.size() + 2], "ice_sigma_slow_X");
   EXPECT_EQ(aided[aided.size() - 2], "imus");
   EXPECT_EQ(aided.back(), "flags");
   EXPECT_EQ(load_column("ice_sigma", 3), "ice_sigma_K");

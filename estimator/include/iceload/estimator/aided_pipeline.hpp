@@ -19,6 +19,7 @@
 #include "iceload/estimator/bseries.hpp"
 #include "iceload/estimator/geodetic.hpp"
 #include "iceload/estimator/load_filter.hpp"
+#include "iceload/estimator/model_parameters.hpp"
 #include "iceload/estimator/pipeline.hpp"
 #include "iceload/estimator/wls_accelerometer.hpp"
 
@@ -109,6 +110,8 @@ class AidedPipeline final : public Pipeline {
     Mat inertia = Mat::Zero(), prop = Mat::Zero(), hydro = Mat::Zero();
     Mat residual() const { return inertia - prop - hydro; }
   };
+  // The variance (X, Y, K, N) of prop + hydro from the models' parameter covariance (model_).
+  Vec4 model_variance(const Vec3& v_b, const Vec3& omega_b, const Vec3& euler) const;
   // What the smoother needs of each estimate row.
   struct RowRecord {
     long node = 0;  // INS node (and Jacobians) the row belongs to
@@ -130,6 +133,9 @@ class AidedPipeline final : public Pipeline {
   VesselParams vessel_;
   AidedOptions opt_;
   const BSeries& bseries_;
+  // How well the load models' parameters are known: vessel.toml [model_uncertainty], or the
+  // told-model prior (model_parameters.hpp) when the vessel has none.
+  ModelUncertainty model_;
   WlsAccelerometer wls_;
   std::array<Mat3, kMaxImus> R_bs_;
   RigidBodyModel body_;
@@ -156,13 +162,15 @@ class AidedPipeline final : public Pipeline {
   // Uncertainty from the INS, refreshed at each covariance node.
   long jacobian_node_ = -1;
   LoadJacobians jacobians_;
-  Vec4 slow_variance_ = Vec4::Zero();
+  Vec4 slow_variance_ = Vec4::Zero();   // INS errors through the loads
+  Vec4 model_variance_ = Vec4::Zero();  // the parameters through the loads
   // Numerical health: failures already counted, flags for the next row.
   long seen_ins_failures_ = 0, seen_load_failures_ = 0;
   std::uint32_t pending_flags_ = 0;
   // History for the smoother.
   bool keep_history_ = false;
   std::deque<LoadJacobians> node_jacobians_;  // by INS node
+  std::deque<Vec4> node_model_variance_;      // by INS node
   std::vector<RowRecord> rows_;
 };
 

@@ -81,7 +81,11 @@ struct Estimate {
   Vec6 wind = unestimated_load();
   Vec6 ice = unestimated_load();
   // Uncertainty and consistency (pipelines that report them; NaN otherwise).
-  Vec6 ice_sigma = unestimated_load();                            // standard deviation of `ice`
+  Vec6 ice_sigma = unestimated_load();  // standard deviation of `ice`
+  // The part of ice_sigma that a 100 s mean does not average down: the load models' parameters
+  // (vessel.toml [model_uncertainty], or the told-model prior) and the INS errors, both held
+  // fully correlated in time (README, "estimate.csv").
+  Vec6 ice_sigma_slow = unestimated_load();
   double nis_gnss = std::numeric_limits<double>::quiet_NaN();     // last GNSS update (3 dof)
   double nis_heading = std::numeric_limits<double>::quiet_NaN();  // last heading update (1 dof)
   double nis_load = std::numeric_limits<double>::quiet_NaN();     // load residual (1 dof per DoF)

@@ -23,6 +23,7 @@ class TomlTable {
   void read(std::string_view key, bool& value);
   void read(std::string_view key, std::string& value);
   void read(std::string_view key, std::vector<double>& value, double min, double max);
+  void read(std::string_view key, std::vector<std::string>& value);
   void read_vec3(std::string_view key, Vec3& value);  // array of three numbers
   bool has(std::string_view key) const { return table_.contains(key); }
   // A required key: error when absent.

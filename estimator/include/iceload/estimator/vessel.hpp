@@ -39,9 +39,13 @@ struct ShipParticulars {
 };
 
 // Eq. (36) parameters. Linear damping in Fossen's time-constant form, X_u = −M_11 / T_surge.
+// Beyond the paper, a wave-making term for an identified resistance curve (`iceload identify`):
+//   R(u) = ½ ρ S u|u| [(1 + k) C_F(Rn) + C_W Fn²] + (M_11 / T_surge) u,   Fn = u / √(g L_wl),
+// three coefficients that enter R linearly. The paper's model has C_W = 0.
 struct HydroParams {
   double wetted_surface = 2850.0;      // m², Denny–Mumford estimate (paper-notes)
   double form_factor = 0.1;            // k
+  double wave_resistance = 0.0;        // C_W of the Fn² term (iceload; 0 in the paper)
   double lateral_area = 942.8;         // A_Y, m²
   double crossflow_drag = 0.6;         // C_DY = c · sin γ |sin γ|
   double yaw_drag = 0.1;               // C_DZ = c · sin 2γ
@@ -75,6 +79,10 @@ struct PropulsionParams {
   double rudder_drag_min = 0.02;   // C_D = min + max · sin²δ
   double rudder_drag_max = 1.0;
   double rudder_inflow_factor = 0.5;  // k_r: u_r = u_a + k_r (u_s − u_a)
+  // Beyond the paper: the series is read at the effective pitch sign(P/D) max(|P/D| − δ, 0), a CP
+  // propeller's offset between the indicated and the hydrodynamic pitch (identified from open
+  // water; 0 in the paper).
+  double pitch_offset = 0.0;  // δ
 };
 
 // Beyond the paper (its §3.4 has surge, sway and yaw only): what the aided pipeline needs to
@@ -105,6 +113,16 @@ struct GnssMount {
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0, origin_alt = 0.0;
 };
 
+// How well the load models' parameters are known: a covariance over named parameters (the keys
+// of ModelParameter), from `iceload identify` or a documented prior on the told model. The aided
+// pipeline adds its effect on the loads to ice_sigma (README, "[model_uncertainty]").
+struct ModelUncertainty {
+  bool present = false;            // false: the aided pipeline uses the told-model prior
+  std::string source;              // "identified" or "prior"
+  std::vector<std::string> names;  // dotted vessel.toml keys, e.g. "propulsion.thrust_deduction"
+  Eigen::MatrixXd covariance;      // of those parameters, in their vessel.toml units
+};
+
 struct VesselParams {
   Environment env;
   ShipParticulars ship;
@@ -112,6 +130,7 @@ struct VesselParams {
   WindParams wind;
   PropulsionParams propulsion;
   SeakeepingParams seakeeping;
+  ModelUncertainty model_uncertainty;
   GnssMount gnss;
   std::vector<ImuMount> imus;
 };

@@ -23,6 +23,10 @@ inline constexpr const char* kHeadingFile = "sensors/heading.csv";
 inline constexpr const char* kWindFile = "sensors/wind.csv";
 inline constexpr const char* kPropulsionFile = "sensors/propulsion.csv";
 inline constexpr const char* kVesselFile = "vessel.toml";  // what the estimator is told
+// `iceload identify`'s result in a closed loop: the told model fitted to the open water, and the
+// fit's report (iceload/identification/identify.hpp).
+inline constexpr const char* kIdentifiedVesselFile = "vessel.identified.toml";
+inline constexpr const char* kIdentificationFile = "identification.txt";
 inline constexpr const char* kTruthDir = "truth";
 inline constexpr const char* kTruthMotionFile = "truth/motion.csv";
 inline constexpr const char* kTruthLoadsFile = "truth/loads.csv";
@@ -34,9 +38,11 @@ inline constexpr const char* kMetricsFile = "metrics.json";
 inline constexpr const char* kScenarioFile = "scenario.toml";  // closed loop: a copy of the input
 inline constexpr const char* kSceneDir = "scene";              // rundir/scene.hpp
 inline constexpr const char* kReportDir = "report";            // render's HTML report
-// `iceload run --compare`: compare/<name>/estimate.csv and metrics.json for each of these.
+// `iceload run --compare`: compare/<name>/estimate.csv and metrics.json for each of these (the
+// last three when the scenario identifies its ship: told the identified vessel).
 inline constexpr const char* kCompareDir = "compare";
-inline constexpr std::array<const char*, 3> kCompareNames = {"paper", "aided", "smoothed"};
+inline constexpr std::array<const char*, 6> kCompareNames = {
+    "paper", "aided", "smoothed", "paper_identified", "aided_identified", "smoothed_identified"};
 // The default name of the k-th IMU's log (k from 1); vessel.toml's [[imu]] file says which.
 std::string imu_file(int k);
 

@@ -27,6 +27,12 @@ struct ConsistencyMetrics {
   double nees = 0.0;        // "nees": mean of (error / σ)²: 1 if σ is right, < 1 conservative
   double coverage = 0.0;    // "coverage_2sigma": fraction with |error| ≤ 2σ (0.954 if Gaussian)
   double mean_sigma = 0.0;  // "mean_sigma", N or N·m
+  // The σ of the mean over windows of `mean_window` s (ice_sigma_slow_* held fully correlated,
+  // the rest averaging over 1 s): "nees_of_means" of (mean error / σ of the mean)² over the
+  // "windows" whole windows of the scored part. Written when windows > 0.
+  double mean_window = 0.0;    // "mean_window_s"
+  long windows = 0;            // "windows"
+  double nees_of_means = 0.0;  // "nees_of_means"
 };
 
 struct DofMetrics {
@@ -53,6 +59,15 @@ struct PalmerCroasdaleMetrics {
   double mean_true_surge = 0.0;       // N, −mean(ice_X) of the truth
 };
 
+// The open-water identification of a closed loop ([estimator] identify): the ice-free seconds
+// found against the truth's contacts ("identification" block; written when available).
+struct IdentificationMetrics {
+  bool available = false;
+  double precision = 0.0, recall = 0.0;                 // of the ice-free seconds
+  double true_ice_free = 0.0, detected_ice_free = 0.0;  // s
+  double fit_seconds = 0.0;                             // s of open water the fit used
+};
+
 struct Metrics {
   std::string scenario, pipeline;
   double duration = 0.0, skip = 0.0;  // s
@@ -60,6 +75,7 @@ struct Metrics {
   std::vector<DofMetrics> dofs;  // in X Y Z K M N order
   MotionMetrics motion;
   PalmerCroasdaleMetrics palmer_croasdale;
+  IdentificationMetrics identification;
 };
 
 // The file's text, and the file itself (atomically: rundir/atomic.hpp).

@@ -21,6 +21,9 @@ struct ClosedLoopResult {
   sim::RunSummary simulation;
   std::optional<CalibrationResult> calibration;
   VesselParams told;  // what the estimator was told: RUN/vessel.toml (calibrated)
+  // [estimator] identify: the told vessel fitted to the open water (RUN/vessel.identified.toml),
+  // which the run's estimate is made with.
+  std::optional<VesselParams> identified;
   RunLogStats estimation;
   double estimate_wall = 0.0;  // s
   Scores scores;

@@ -28,6 +28,9 @@ struct Scenario {
   // closed-form or none, over [calibration_from, calibration_to] s of the log.
   CalibrationMethod calibration = CalibrationMethod::grid;
   double calibration_from = 0.0, calibration_to = 1e12;
+  // Open-water identification before estimating ([estimator] identify = "open-water"): the told
+  // model fitted to the log's ice-free water (iceload identify), then the estimate with it.
+  bool identify = false;
   ScoreOptions score;
 };
 

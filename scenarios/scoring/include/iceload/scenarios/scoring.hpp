@@ -20,6 +20,7 @@ struct ScoreOptions {
   double skip = 60.0;                                 // s at the start left out (filter start-up)
   std::vector<double> cutoffs_hz = {0.05, 0.2, 1.0};  // zero-phase low-pass cutoffs
   double consistency_cutoff_hz = 1.0;                 // for the NEES of ice_sigma_*
+  double mean_window = 100.0;                         // s, for the NEES of means
   ManagedIceParams managed_ice;                       // eq. (46) parameters (paper §5.4)
   std::array<double, 3> thickness = {0.7, 0.9, 1.2};  // m: low, mean, high for eq. (46)
   double beam = 31.2, length = 94.0;                  // m, eq. (46)
