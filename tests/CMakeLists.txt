@@ -20,6 +20,8 @@ endfunction()
 
 iceload_add_test_suite(rundir_tests ${CMAKE_CURRENT_SOURCE_DIR}/rundir iceload::rundir)
 iceload_add_test_suite(estimator_tests ${CMAKE_CURRENT_SOURCE_DIR}/estimator iceload::estimator)
+iceload_add_test_suite(identification_tests ${CMAKE_CURRENT_SOURCE_DIR}/identification
+  iceload::identification)
 if(ICELOAD_BUILD_SIMULATOR)
   iceload_add_test_suite(simulator_tests ${CMAKE_CURRENT_SOURCE_DIR}/simulator iceload::simulator iceload::estimator)
   # The narrow phase is internal to the simulator; its test holds it against Bullet's own GJK.

@@ -30,6 +30,7 @@ struct Sample {
   PropulsionState state;
   Vec3 measured = Vec3::Zero();
   Vec3 told_model = Vec3::Zero();  // told prop + hydro
+  Vec3 weight = Vec3::Ones();      // Huber weights of the final pass (IRLS), per DoF
 };
 
 // The fit's coordinates θ: zero at the told model, one prior σ per unit. A time constant T is
@@ -70,17 +71,21 @@ Vec3 model_load(const VesselParams& v, const Sample& s) {
   return prop + hydrodynamic_load(v, s.u, s.v, s.psi_dot);
 }
 
-// The residual of one sample in one DoF over the DoF's scatter.
+// The residual of one sample in X, Y and N, each over its DoF's scatter times the square root
+// of its serial-correlation inflation.
 struct SampleResidual {
   const Coordinates* coords;
   const Sample* sample;
-  int dof;  // 0, 1, 2: X, Y, N
-  double inv_sigma;
+  Vec3 inv_sigma;
   mutable VesselParams vessel;  // the told model, its fitted fields overwritten per call
   bool operator()(double const* const* theta, double* r) const {
     coords->apply(vessel, theta[0]);
-    r[0] = (sample->measured(dof) - model_load(vessel, *sample)(dof)) * inv_sigma;
-    return std::isfinite(r[0]);
+    const Vec3 e = (sample->measured - model_load(vessel, *sample))
+                       .cwiseProduct(inv_sigma)
+                       .cwiseProduct(sample->weight.cwiseSqrt());
+    for (int k = 0; k < 3; ++k)
+      r[k] = e(k);
+    return std::isfinite(e.sum());
   }
 };
 
@@ -125,20 +130,17 @@ FitResult fit(const std::vector<Sample>& samples, const Coordinates& coords,
   ceres::Problem problem;
   VesselParams model = told;
   model.imus.clear();
-  for (const Sample& s : samples)
-    for (int k = 0; k < 3; ++k) {
-      auto* cost = new ceres::DynamicNumericDiffCostFunction<SampleResidual, ceres::CENTRAL>(
-          new SampleResidual{&coords, &s, k, 1.0 / sigma(k), model});
-      cost->AddParameterBlock(static_cast<int>(n));
-      cost->SetNumResiduals(1);
-      // Huber beyond `huber` σ; each weight divided by its DoF's serial-correlation inflation.
-      ceres::LossFunction* loss =
-          huber > 0.0 ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(huber))
-                      : new ceres::TrivialLoss();
-      problem.AddResidualBlock(
-          cost, new ceres::ScaledLoss(loss, 1.0 / inflation(k), ceres::TAKE_OWNERSHIP),
-          out.theta.data());
-    }
+  // Each DoF's weight divided by its serial-correlation inflation; with `huber` > 0 a sample
+  // whose residual norm exceeds it weighs as an outlier (Huber's loss, the first pass).
+  const Vec3 inv_sigma = sigma.cwiseProduct(inflation.cwiseSqrt()).cwiseInverse();
+  for (const Sample& s : samples) {
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<SampleResidual, ceres::CENTRAL>(
+        new SampleResidual{&coords, &s, inv_sigma, model});
+    cost->AddParameterBlock(static_cast<int>(n));
+    cost->SetNumResiduals(3);
+    problem.AddResidualBlock(cost, huber > 0.0 ? new ceres::HuberLoss(huber) : nullptr,
+                             out.theta.data());
+  }
   // The told-model prior: θ ~ N(0, 1) in every coordinate (model_parameters.hpp).
   auto* prior = new ceres::DynamicNumericDiffCostFunction<PriorResidual, ceres::CENTRAL>(
       new PriorResidual{static_cast<int>(n)});
@@ -191,20 +193,31 @@ FitResult fit(const std::vector<Sample>& samples, const Coordinates& coords,
 }
 
 // Lag-1 autocorrelation of the residuals of consecutive samples (per window), over all DoFs.
-// Lag-1 autocorrelation per DoF of the residuals of consecutive samples (same segment, one
-// sample interval apart).
-Vec3 lag1_correlation(const std::vector<Sample>& samples, const VesselParams& model, double dt) {
+// The variance inflation of serially correlated residuals per DoF, Newey & West (1987):
+// 1 + 2 Σ_{k=1..L} (1 − k/(L+1)) ρ_k, with ρ_k the autocorrelation at lag k among samples of
+// one segment (one window of one log, one sample interval apart), L = `max_lag` samples.
+Vec3 serial_inflation(const std::vector<Sample>& samples, const VesselParams& model, double dt,
+                      long max_lag) {
   std::vector<Vec3> e(samples.size());
   for (size_t i = 0; i < samples.size(); ++i)
     e[i] = samples[i].measured - model_load(model, samples[i]);
-  Vec3 num = Vec3::Zero(), den = Vec3::Zero();
-  for (size_t i = 0; i < samples.size(); ++i) {
-    den += e[i].cwiseAbs2();
-    if (i > 0 && samples[i].segment == samples[i - 1].segment &&
-        samples[i].t - samples[i - 1].t < 1.5 * dt)
-      num += e[i].cwiseProduct(e[i - 1]);
+  Vec3 den = Vec3::Zero();
+  for (const Vec3& x : e)
+    den += x.cwiseAbs2();
+  den = den.cwiseMax(1e-300);
+  Vec3 sum = Vec3::Zero();
+  for (long k = 1; k <= max_lag; ++k) {
+    Vec3 num = Vec3::Zero();
+    for (size_t i = static_cast<size_t>(k); i < samples.size(); ++i) {
+      const Sample& a = samples[i];
+      const Sample& b = samples[i - static_cast<size_t>(k)];
+      if (a.segment == b.segment && std::abs(a.t - b.t - static_cast<double>(k) * dt) < 0.5 * dt)
+        num += e[i].cwiseProduct(e[i - static_cast<size_t>(k)]);
+    }
+    sum +=
+        (1.0 - static_cast<double>(k) / static_cast<double>(max_lag + 1)) * num.cwiseQuotient(den);
   }
-  return num.cwiseQuotient(den.cwiseMax(1e-300));
+  return (Vec3::Ones() + 2.0 * sum).cwiseMax(1.0);
 }
 
 }  // namespace
@@ -318,15 +331,23 @@ Identification identify(const std::vector<OpenWaterLog>& logs, const VesselParam
   FitResult result;
   Vec3 sigma = robust_sigma(samples, told).cwiseMax(Vec3(1e3, 1e3, 1e4));
   for (;;) {
-    // A first fit for the scatter and its serial correlation, then the fit with both.
+    // A first, robust fit (Huber's loss) for the scatter, its serial correlation and each
+    // residual's Huber weight; then the weighted least squares with all three, whose covariance
+    // is the reported one (iteratively reweighted least squares, one step).
+    for (Sample& s : samples)
+      s.weight = Vec3::Ones();
     result = fit(samples, coords, told, sigma, o.huber, Vec3::Ones());
     sigma = result.rms.cwiseMax(Vec3(1e2, 1e2, 1e3));
     VesselParams model = told;
     coords.apply(model, result.theta.data());
-    const Vec3 rho =
-        lag1_correlation(samples, model, 1.0 / o.sample_rate).cwiseMax(0.0).cwiseMin(0.99);
-    id.variance_inflation = (Vec3::Ones() + rho).cwiseQuotient(Vec3::Ones() - rho);
-    result = fit(samples, coords, told, sigma, o.huber, id.variance_inflation);
+    id.variance_inflation = serial_inflation(samples, model, 1.0 / o.sample_rate,
+                                             std::lround(o.correlation_time * o.sample_rate));
+    for (Sample& s : samples) {
+      const Vec3 z = (s.measured - model_load(model, s)).cwiseQuotient(sigma).cwiseAbs();
+      for (int k = 0; k < 3; ++k)
+        s.weight(k) = z(k) <= o.huber ? 1.0 : o.huber / z(k);
+    }
+    result = fit(samples, coords, told, sigma, 0.0, id.variance_inflation);
     // σ of each θ is in units of its prior σ.
     long worst = -1;
     double worst_score = 0.0;

@@ -52,9 +52,9 @@ struct Window {
 struct IceFreeOptions {
   double window = 1.0;         // s
   double trend_window = 30.0;  // s
-  double threshold = 4.0;      // × σ of the residual
-  double guard = 3.0;          // s
-  double min_length = 30.0;    // s
+  double threshold = 5.0;  // × σ of the residual (a Gaussian sample exceeds it once in 2·10⁶)
+  double guard = 3.0;      // s
+  double min_length = 30.0;  // s
 };
 struct IceFreeDetection {
   std::vector<double> second_t;  // start of each whole second of the log
@@ -76,6 +76,7 @@ struct IdentifyOptions {
                                     // `astern_margin` s: the ice-going operating point is ahead,
                                     // and the told series' astern branch is another curve
   double astern_margin = 10.0;      // s
+  double correlation_time = 60.0;   // s, the longest lag of the serial-correlation correction
   double huber = 2.0;               // Huber loss beyond this many robust σ (manoeuvres the told
                                     // model's form cannot follow weigh as outliers)
   double min_open_water = 120.0;    // s of ice-free samples in all: below, refused
@@ -115,7 +116,7 @@ struct Identification {
   std::vector<Combination> combinations;
   std::vector<SurgeBalance> surge;
   Vec3 rms_told = Vec3::Zero(), rms_fitted = Vec3::Zero();  // residual RMS (X, Y, N), N and N m
-  Vec3 variance_inflation = Vec3::Ones();  // per DoF, serial correlation of the residuals (AR(1))
+  Vec3 variance_inflation = Vec3::Ones();  // per DoF, serial correlation (Newey–West)
   double seconds = 0.0;                    // ice-free seconds used
   std::vector<std::pair<std::string, Window>> windows;  // log, window
   std::vector<std::string> messages;                    // what was held and why
