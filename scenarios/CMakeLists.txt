@@ -58,6 +58,7 @@ target_link_libraries(iceload PRIVATE iceload::estimator iceload::identification
   CLI11::CLI11 fmt::fmt)
 if(ICELOAD_BUILD_SIMULATOR)
   target_link_libraries(iceload PRIVATE iceload::simulator iceload::scenarios)
+
   target_compile_definitions(iceload PRIVATE ICELOAD_HAVE_SIMULATOR=1)
 endif()
 install(TARGETS iceload RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

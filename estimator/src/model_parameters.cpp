@@ -19,7 +19,7 @@ const std::vector<ModelParameterInfo>& model_parameters() {
       {"hydrodynamics.form_factor", 0.0, 2.0, 0.2, false},
       {"hydrodynamics.wave_resistance_coefficient", 0.0, 1.0, 0.01, false},
       {"hydrodynamics.surge_time_constant", 1.0, 1e6, 0.5, true},
-      {"propulsion.thrust_deduction", 0.0, 0.9, 0.1, false},
+      {"propulsion.thrust_deduction", -0.5, 0.9, 0.1, false},
       {"propulsion.wake_fraction", 0.0, 0.9, 0.1, false},
       {"propulsion.pitch_offset", -0.5, 0.5, 0.1, false},
       {"hydrodynamics.sway_time_constant", 1.0, 1e6, 0.5, true},

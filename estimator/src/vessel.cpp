@@ -119,7 +119,7 @@ void read_vessel_model(TomlTable& root, VesselParams& v) {
   prop.read("blades", p.blades, 2, 7);
   prop.read("area_ratio", p.area_ratio, 0.3, 1.05);
   prop.read("wake_fraction", p.wake_fraction, 0.0, 0.9);
-  prop.read("thrust_deduction", p.thrust_deduction, 0.0, 0.9);
+  prop.read("thrust_deduction", p.thrust_deduction, -0.5, 0.9);
   prop.read("shaft_y", p.shaft_y, 0.0, 50.0);
   prop.read("rudder_x", p.rudder_x, -500.0, 500.0);
   prop.read("rudder_area", p.rudder_area, 0.0, 500.0);

@@ -65,14 +65,14 @@ const BandScore& band(const DofScore& d, double hz) {
 }
 
 // The aided pipeline (causal, or smoothed) on a run directory the closed loop has made.
-Scores rescore_with_aided(const fs::path& dir, const std::string& scenario, bool smooth) {
+Scores rescore_with_aided(const fs::path& dir, const std::string& scenario, bool smooth,
+                          const char* vessel = "vessel.toml") {
   const Scenario s = library_scenario(scenario, sim::TruthModel::estimator, 0);  // options only
   EstimateRequest request;
   request.pipeline = PipelineKind::aided;
   request.options = s.estimator;
   request.smooth = smooth;
-  estimate_run_directory(dir, parse_vessel_toml(dir / "vessel.toml"), request,
-                         dir / "estimate.csv");
+  estimate_run_directory(dir, parse_vessel_toml(dir / vessel), request, dir / "estimate.csv");
   ScoreOptions o = s.score;
   o.scenario = scenario;
   const Scores scores = score_run(dir, o);
@@ -285,6 +285,34 @@ TEST(ClosedLoopIndependentTruth, IceEdgeShort) {
   EXPECT_GT(dof(sm, "X").mean_rel_error, -0.25);  // mean −21.9 %, sd 0.96: [−24.8, −19.0]
   EXPECT_LT(dof(sm, "X").mean_rel_error, -0.19);
   EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.97);  // mean 0.991, sd 0.005
+  fs::remove_all(dir);
+}
+
+TEST(ClosedLoopIdentification, OdenTransitShort) {
+  // The ship learnt from 330 s of open water (6, 4 and 7 m/s, a 20° turn), then 270 s in ice.
+  // Measured (scenario seed): ice-free seconds precision 0.997, recall 1.000; mean surge error
+  // aided causal −1.7 % identified against −18.9 % told, smoothed +0.4 % against −16.9 %; 0.2 Hz
+  // correlation smoothed identified X 0.992, Y 0.946. Bounds: the targets (5 % causal,
+  // 3 % smoothed), and the told model at least 10 % off (what identification is for).
+  fs::path dir;
+  const Scores s = run_library("oden_transit_short", &dir, 0, sim::TruthModel::independent);
+  ASSERT_TRUE(s.identification.available);
+  EXPECT_GE(s.identification.precision, 0.95);
+  EXPECT_GE(s.identification.recall, 0.95);
+  EXPECT_GT(s.identification.fit_seconds, 200.0);
+  EXPECT_TRUE(fs::exists(dir / "vessel.identified.toml"));
+  EXPECT_NE(test::read_file(dir / "identification.txt").find("propulsion.thrust_deduction"),
+            std::string::npos);
+  const DofScore& x = dof(s, "X");  // the scenario's own estimate: aided, identified
+  EXPECT_LT(x.mean_true, -500e3);
+  EXPECT_LT(std::abs(x.mean_rel_error), 0.05);
+  const Scores told = rescore_with_aided(dir, "oden_transit_short", false);
+  EXPECT_LT(dof(told, "X").mean_rel_error, -0.10);
+  const Scores sm =
+      rescore_with_aided(dir, "oden_transit_short", true, "vessel.identified.toml");
+  EXPECT_LT(std::abs(dof(sm, "X").mean_rel_error), 0.03);
+  EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.95);
+  EXPECT_GT(band(dof(sm, "Y"), 0.2).corr, 0.90);
   fs::remove_all(dir);
 }
 
