@@ -14,6 +14,8 @@ struct BudgetArgs {
   std::string run_dir;
   std::string estimate;  // default RUN_DIR/estimate.csv
   std::string scenario;
+  std::string
+      vessel;  // default: RUN_DIR/vessel.identified.toml if the run has one, else vessel.toml
   double skip = -1.0;
   double cutoff = 0.2;
 };
@@ -28,7 +30,15 @@ void budget(const BudgetArgs& a) {
   if (a.skip >= 0.0) skip = a.skip;
   const std::filesystem::path estimate =
       a.estimate.empty() ? dir / rundir::kEstimateFile : std::filesystem::path(a.estimate);
-  const VesselParams told = parse_vessel_toml(dir / rundir::kVesselFile);
+  // The model the estimate was made with: a closed loop that identified its ship estimated with
+  // the identified vessel.
+  std::filesystem::path vessel = a.vessel;
+  if (vessel.empty()) {
+    vessel = std::filesystem::exists(dir / rundir::kIdentifiedVesselFile)
+                 ? dir / rundir::kIdentifiedVesselFile
+                 : dir / rundir::kVesselFile;
+  }
+  const VesselParams told = parse_vessel_toml(vessel);
   fmt::print(
       "{}", scenarios::format_budget(scenarios::error_budget(dir, told, estimate, skip, a.cutoff)));
 }
@@ -44,6 +54,9 @@ void add_budget_command(CLI::App& app) {
   cmd->add_option("run_dir", a->run_dir, "Run directory (simulated: it has truth/)")->required();
   cmd->add_option("--estimate", a->estimate, "Estimate CSV (default RUN_DIR/estimate.csv)");
   cmd->add_option("--scenario", a->scenario, "Scenario file (default RUN_DIR/scenario.toml)");
+  cmd->add_option("--vessel", a->vessel,
+                  "The vessel the estimate was made with (default RUN_DIR/vessel.identified.toml "
+                  "when the run identified its ship, else RUN_DIR/vessel.toml)");
   cmd->add_option("--skip", a->skip, "Seconds at the start left out");
   cmd->add_option("--cutoff", a->cutoff, "Low-pass cutoff of the RMS column, Hz")
       ->check(CLI::PositiveNumber);
