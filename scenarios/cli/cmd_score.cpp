@@ -21,14 +21,17 @@ struct ScoreArgs {
 // The open water `iceload identify` would find in the log, against the truth's contacts.
 void score_ice_free(const std::filesystem::path& dir) {
   const VesselParams told = parse_vessel_toml(dir / rundir::kVesselFile);
-  const identification::IceFreeDetection d =
-      identification::detect_ice_free(identification::record_open_water_log(dir, told));
-  const scenarios::IceFreeScore s = scenarios::score_ice_free(dir, d.second_t, d.ice_free);
+  const identification::OpenWaterLog log = identification::record_open_water_log(dir, told);
+  const identification::IceFreeOptions o;
+  const identification::IceFreeDetection d = identification::detect_ice_free(log, o);
+  const scenarios::IceFreeScore s =
+      scenarios::score_ice_free(dir, d.second_t, d.ice_free, log.t.front() + o.settle);
   fmt::print(
       "ice-free seconds: {:.0f} true, {:.0f} found, {:.0f} both, of {:.0f}: precision {:.3f}, "
-      "recall {:.3f}; {} window(s) of at least 30 s\n",
+      "recall {:.3f}; open water (runs of 30 s or more): {:.0f} s, recall {:.3f}; {} window(s) "
+      "(scored after the first {:g} s)\n",
       s.true_ice_free, s.detected_ice_free, s.both, s.seconds, s.precision(), s.recall(),
-      d.windows.size());
+      s.true_open_water, s.open_water_recall(), d.windows.size(), o.settle);
 }
 
 void score(const ScoreArgs& a) {

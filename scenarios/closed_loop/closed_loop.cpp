@@ -60,7 +60,8 @@ ClosedLoopResult run_closed_loop(const Scenario& s, const fs::path& run_dir,
         identification::detect_ice_free(log, options.ice_free);
     options.windows = found.windows;
     const identification::Identification id = identification::identify({log}, told, options);
-    ice_free = score_ice_free(run_dir, found.second_t, found.ice_free);
+    ice_free = score_ice_free(run_dir, found.second_t, found.ice_free,
+                              log.t.front() + options.ice_free.settle);
     fit_seconds = id.seconds;
     r.identified = id.vessel;
     rundir::write_file_atomic(run_dir / rundir::kIdentifiedVesselFile, vessel_to_toml(id.vessel));

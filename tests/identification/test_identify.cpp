@@ -192,9 +192,10 @@ TEST(IceFree, StrikesEndTheOpenWaterAndShortGapsAreNotWindows) {
   }
   const IceFreeDetection d = detect_ice_free(log);
   ASSERT_EQ(d.windows.size(), 1u);
-  EXPECT_NEAR(d.windows[0].from, 0.0, 1.0);
+  // No call while the INS settles (60 s), then the 3 s guard after the last unjudged second.
+  EXPECT_NEAR(d.windows[0].from, 64.0, 1.0);
   EXPECT_NEAR(d.windows[0].to, 500.0, 4.0);  // the guard of 3 s before the first strike
-  EXPECT_NEAR(d.ice_free_seconds(), 497.0, 4.0);
+  EXPECT_NEAR(d.ice_free_seconds(), 433.0, 4.0);
 }
 
 }  // namespace

@@ -268,7 +268,7 @@ Identification identify(const std::vector<OpenWaterLog>& logs, const VesselParam
       return it != astern_t.end() && *it <= t + o.astern_margin;
     };
     for (const Window& w : windows) {
-      const double a = std::max(w.from + o.edge_margin, log.t.front() + o.settle);
+      const double a = std::max(w.from + o.edge_margin, log.t.front() + o.ice_free.settle);
       const double b = w.to - o.edge_margin;
       if (b <= a) continue;
       id.windows.emplace_back(log.source, w);

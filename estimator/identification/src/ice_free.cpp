@@ -56,7 +56,7 @@ IceFreeDetection detect_ice_free(const OpenWaterLog& log, const IceFreeOptions& 
   const long reach = std::lround(std::max(0.0, 0.5 * (o.window - 1.0)) + o.guard);
   std::vector<bool> quiet(seconds);
   for (size_t s = 0; s < seconds; ++s)
-    quiet[s] = score[s] < o.threshold;
+    quiet[s] = score[s] < o.threshold && d.second_t[s] >= log.t.front() + o.settle;
   d.ice_free.assign(seconds, false);
   for (long s = 0; s < static_cast<long>(seconds); ++s) {
     bool ok = true;

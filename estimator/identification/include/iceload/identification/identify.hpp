@@ -48,8 +48,10 @@ struct Window {
 //   compared, in every `window` s, with `threshold` × the pipeline's own σ: ice is impulsive,
 //   floe strikes put meganewtons into the residual within a second, the sensing noise a few kN.
 //   A second is ice-free when its window and those `guard` s either side are quiet in X, Y and N;
-//   runs shorter than `min_length` are dropped.
+//   runs shorter than `min_length` are dropped. No second of the first `settle` s of the log is
+//   called ice-free: while the INS settles its σ is large and the test cannot tell.
 struct IceFreeOptions {
+  double settle = 60.0;        // s
   double window = 1.0;         // s
   double trend_window = 30.0;  // s
   double threshold = 5.0;  // × σ of the residual (a Gaussian sample exceeds it once in 2·10⁶)
@@ -71,7 +73,6 @@ struct IdentifyOptions {
   double lowpass_hz = 0.1;          // zero-phase low-pass before sampling (the loads' slow part)
   double sample_rate = 1.0;         // Hz, the fit's samples
   double edge_margin = 15.0;        // s cut from each window's ends (the low-pass's transient)
-  double settle = 60.0;             // s at the start of each log left out (the INS settling)
   bool ahead_only = true;           // leave out samples with a reversed pitch or rpm within
                                     // `astern_margin` s: the ice-going operating point is ahead,
                                     // and the told series' astern branch is another curve
