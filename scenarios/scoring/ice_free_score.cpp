@@ -9,8 +9,8 @@
 namespace iceload::scenarios {
 
 IceFreeScore score_ice_free(const std::filesystem::path& run_dir,
-                            const std::vector<double>& second_t,
-                            const std::vector<bool>& ice_free, double from, double min_run) {
+                            const std::vector<double>& second_t, const std::vector<bool>& ice_free,
+                            double from, double min_run) {
   const rundir::Table loads =
       rundir::read_table(run_dir / rundir::kTruthLoadsFile, {"t", "contacts"});
   const std::vector<double>& t = loads.at("t");
@@ -35,7 +35,8 @@ IceFreeScore score_ice_free(const std::filesystem::path& run_dir,
       continue;
     }
     size_t e = k;
-    while (e < second_t.size() && covered[e] && !touched[e]) ++e;
+    while (e < second_t.size() && covered[e] && !touched[e])
+      ++e;
     if (static_cast<double>(e - k) >= min_run)
       std::fill(open.begin() + static_cast<long>(k), open.begin() + static_cast<long>(e), 1);
     k = e;

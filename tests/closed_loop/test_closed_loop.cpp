@@ -308,8 +308,7 @@ TEST(ClosedLoopIdentification, OdenTransitShort) {
   EXPECT_LT(std::abs(x.mean_rel_error), 0.05);
   const Scores told = rescore_with_aided(dir, "oden_transit_short", false);
   EXPECT_LT(dof(told, "X").mean_rel_error, -0.10);
-  const Scores sm =
-      rescore_with_aided(dir, "oden_transit_short", true, "vessel.identified.toml");
+  const Scores sm = rescore_with_aided(dir, "oden_transit_short", true, "vessel.identified.toml");
   EXPECT_LT(std::abs(dof(sm, "X").mean_rel_error), 0.03);
   EXPECT_GT(band(dof(sm, "X"), 0.2).corr, 0.95);
   EXPECT_GT(band(dof(sm, "Y"), 0.2).corr, 0.90);

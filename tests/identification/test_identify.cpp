@@ -31,8 +31,8 @@ VesselParams true_ship() {
 }
 
 struct Excitation {
-  bool speed = true;  // speed and pitch vary (accelerations)
-  bool turns = true;  // rudder, sway and yaw rate vary
+  bool speed = true;                                     // speed and pitch vary (accelerations)
+  bool turns = true;                                     // rudder, sway and yaw rate vary
   double noise_x = 20e3, noise_y = 20e3, noise_n = 1e6;  // N, N, N m per 10 Hz sample
 };
 
@@ -56,8 +56,8 @@ OpenWaterLog synthetic_log(const VesselParams& ship, double duration, unsigned s
     const double u = ex.speed ? 5.5 + 1.2 * std::sin(w / 170.0 - 0.6) : 5.5;
     const double v = ex.turns ? 0.4 * std::sin(w / 95.0 - 0.8) : 0.0;
     const double r = ex.turns ? 0.012 * std::sin(w / 95.0 - 0.4) : 0.0;
-    const Vec3 load = propulsion_load(ship, BSeries::standard(), s, u).tau +
-                      hydrodynamic_load(ship, u, v, r);
+    const Vec3 load =
+        propulsion_load(ship, BSeries::standard(), s, u).tau + hydrodynamic_load(ship, u, v, r);
     const Vec3 noise(ex.noise_x * gauss(rng), ex.noise_y * gauss(rng), ex.noise_n * gauss(rng));
     log.t.push_back(t);
     log.v_b.emplace_back(u, v, 0.0);
@@ -91,7 +91,8 @@ TEST(Identify, RecoversTheShipItWasMadeWithWithinItsSigma) {
   }
   EXPECT_GE(fitted, 6);  // the surge and yaw parameters at least are determined by this log
   // The net surge force at every speed bin is the true ship's within its σ (and 3 kN).
-  for (const SurgeBalance& b : id.surge) EXPECT_LT(b.sigma, 30e3) << b.speed;
+  for (const SurgeBalance& b : id.surge)
+    EXPECT_LT(b.sigma, 30e3) << b.speed;
   // What is left is the noise through the 0.1 Hz low-pass: white noise of σ at f_s = 10 Hz has
   // the one-sided density 2σ²/f_s; the zero-phase Butterworth's |H|² = (1 + (f/f_c)⁴)⁻²
   // integrates to f_c · 3π/(8√2) = 0.0833 Hz, so σ_lp = σ √(0.2 s · 0.0833 Hz) = 2.58 kN.
@@ -156,7 +157,8 @@ TEST(Identify, RefusesNoOpenWaterTooLittleAndNoExcitation) {
   const VesselParams ship = true_ship();
   // Ice everywhere: strikes of 2 MN every 5 s in every DoF's residual.
   OpenWaterLog ice = synthetic_log(ship, 600.0, 4);
-  for (size_t i = 0; i < ice.size(); i += 50) ice.residual[i] = Vec3(-2e6, 1e6, 2e7);
+  for (size_t i = 0; i < ice.size(); i += 50)
+    ice.residual[i] = Vec3(-2e6, 1e6, 2e7);
   try {
     identify({ice}, oden_vessel(), {});
     ADD_FAILURE() << "no error";
@@ -172,8 +174,10 @@ TEST(Identify, RefusesNoOpenWaterTooLittleAndNoExcitation) {
   }
   // At rest.
   OpenWaterLog rest = synthetic_log(ship, 600.0, 6);
-  for (Vec3& v : rest.v_b) v.setZero();
-  for (PropulsionState& p : rest.propulsion) p = PropulsionState{};
+  for (Vec3& v : rest.v_b)
+    v.setZero();
+  for (PropulsionState& p : rest.propulsion)
+    p = PropulsionState{};
   try {
     identify({rest}, oden_vessel(), {});
     ADD_FAILURE() << "no error";
