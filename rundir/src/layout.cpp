@@ -44,6 +44,11 @@ const std::vector<std::string>& propulsion_shaft_columns() {
   return c;
 }
 
+const std::vector<std::string>& speed_log_columns() {
+  static const std::vector<std::string> c = {"t", "speed_along", "speed_across"};
+  return c;
+}
+
 const std::vector<std::string>& truth_motion_columns() {
   static const std::vector<std::string> c = {
       "t", "n", "e", "d",  "roll", "pitch", "yaw",    "u",      "v",     "w",

@@ -21,6 +21,8 @@ TEST(Layout, SensorColumnsAreTheReadmes) {
   EXPECT_EQ(joined(wind_columns()), "t,speed,angle");
   EXPECT_EQ(joined(propulsion_columns()),
             "t,rpm_port,rpm_stbd,pd_port,pd_stbd,rudder_port,rudder_stbd");
+  EXPECT_EQ(joined(speed_log_columns()), "t,speed_along,speed_across");
+  EXPECT_EQ(std::string(kSpeedLogFile), "sensors/speed_log.csv");
   EXPECT_EQ(joined(truth_motion_columns()),
             "t,n,e,d,roll,pitch,yaw,u,v,w,p,q,r,ax,ay,az,alphax,alphay,alphaz");
   EXPECT_EQ(imu_file(3), "sensors/imu3.csv");

@@ -57,6 +57,7 @@ TEST(Tables, EveryTableRoundTrips) {
   round_trip(d / rundir::kHeadingFile, rundir::heading_columns());
   round_trip(d / rundir::kWindFile, rundir::wind_columns());
   round_trip(d / rundir::kPropulsionFile, rundir::propulsion_columns());
+  round_trip(d / rundir::kSpeedLogFile, rundir::speed_log_columns());
   round_trip(d / rundir::kTruthMotionFile, rundir::truth_motion_columns());
   round_trip(d / rundir::kTruthLoadsFile, rundir::truth_load_columns());
   round_trip(d / rundir::kEstimateFile,

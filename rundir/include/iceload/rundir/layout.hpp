@@ -22,6 +22,8 @@ inline constexpr const char* kGnssFile = "sensors/gnss.csv";
 inline constexpr const char* kHeadingFile = "sensors/heading.csv";
 inline constexpr const char* kWindFile = "sensors/wind.csv";
 inline constexpr const char* kPropulsionFile = "sensors/propulsion.csv";
+// Optional: the speed log (Doppler or electromagnetic), the hull's speed through the water.
+inline constexpr const char* kSpeedLogFile = "sensors/speed_log.csv";
 inline constexpr const char* kVesselFile = "vessel.toml";  // what the estimator is told
 // `iceload identify`'s result in a closed loop: the told model fitted to the open water, and the
 // fit's report (iceload/identification/identify.hpp).
@@ -55,6 +57,9 @@ const std::vector<std::string>& propulsion_columns();  // t,rpm_port,...,rudder_
 // Optional columns of propulsion.csv after those: shaft torque (N m) and shaft power (W) per
 // shaft, as torque meters log them (the simulator writes them with its independent truth).
 const std::vector<std::string>& propulsion_shaft_columns();  // torque_port,...,power_stbd
+// speed_log.csv: the water-relative velocity of the log's position along and across the hull,
+// m/s, in body axes (+ forward, + to starboard).
+const std::vector<std::string>& speed_log_columns();  // t,speed_along,speed_across
 // truth/motion.csv: t, position NED, Euler angles, body velocity and rates, acceleration of CO
 // and angular acceleration in body axes.
 const std::vector<std::string>& truth_motion_columns();
