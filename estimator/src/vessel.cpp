@@ -165,10 +165,27 @@ void read_vessel_model(TomlTable& root, VesselParams& v) {
 
 namespace {
 
+// [speed_log] (optional): the log's file and its transducer's lever arm (required in the table).
+void read_speed_log(TomlTable& root, VesselParams& v) {
+  if (!root.has("speed_log")) return;
+  TomlTable t = root.table("speed_log");
+  SpeedLogMount m;
+  m.present = true;
+  std::string file = m.file.generic_string();
+  t.require("lever_arm");
+  t.read("file", file);
+  if (file.empty()) t.fail("file", "must not be empty");
+  m.file = file;
+  t.read_vec3("lever_arm", m.lever_arm_b);
+  t.finish();
+  v.speed_log = m;
+}
+
 void read_vessel(TomlTable& root, VesselParams& v) {
   read_vessel_model(root, v);
   root.require("imu");
   read_imu_layout(root, v);
+  read_speed_log(root, v);
   root.finish();
 }
 
@@ -291,6 +308,12 @@ std::string vessel_to_toml(const VesselParams& v) {
   if (v.gnss.has_origin) {
     fmt::format_to(out, "origin = [{}, {}, {}]\n", v.gnss.origin_lat_deg, v.gnss.origin_lon_deg,
                    v.gnss.origin_alt);
+  }
+  if (v.speed_log.present) {
+    const SpeedLogMount& m = v.speed_log;
+    fmt::format_to(out, "\n[speed_log]\nfile = \"{}\"\nlever_arm = [{}, {}, {}]\n",
+                   m.file.generic_string(), m.lever_arm_b.x(), m.lever_arm_b.y(),
+                   m.lever_arm_b.z());
   }
   for (const ImuMount& m : v.imus) {
     const Vec3 a = m.installation * kRadToDeg;

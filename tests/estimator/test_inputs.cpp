@@ -260,6 +260,43 @@ TEST_F(InputFiles, SeakeepingValuesAndRequiredKeys) {
   EXPECT_NE(vessel_error(missing).find("gm_transverse"), std::string::npos);
 }
 
+TEST_F(InputFiles, SpeedLogRoundTripsAndIsCheckedLikeTheOtherTables) {
+  // Written only when present (vessel.toml files without a speed log stay as they were), read
+  // back to the bit.
+  EXPECT_EQ(oden_toml().find("speed_log"), std::string::npos);
+  EXPECT_FALSE(parse_vessel_toml_string(oden_toml(), "o.toml").speed_log.present);
+  VesselParams v = oden_vessel();
+  v.speed_log = {true, "sensors/log 2.csv", Vec3(20.125, -0.3, 8.5)};
+  const std::string text = vessel_to_toml(v);
+  const VesselParams back = parse_vessel_toml_string(text, "roundtrip.toml");
+  EXPECT_EQ(vessel_to_toml(back), text);
+  ASSERT_TRUE(back.speed_log.present);
+  EXPECT_EQ(back.speed_log.file, fs::path("sensors/log 2.csv"));
+  EXPECT_EQ(back.speed_log.lever_arm_b, v.speed_log.lever_arm_b);
+  // `file` has its default; `lever_arm` is required.
+  const std::string bare =
+      replace(oden_toml(), "\n[[imu]]", "\n[speed_log]\nlever_arm = [20, 0, 8.5]\n\n[[imu]]");
+  const VesselParams d = parse_vessel_toml_string(bare, "bare.toml");
+  EXPECT_EQ(d.speed_log.file, fs::path("sensors/speed_log.csv"));
+  const std::string missing =
+      replace(oden_toml(), "\n[[imu]]", "\n[speed_log]\nfile = \"log.csv\"\n\n[[imu]]");
+  EXPECT_NE(vessel_error(missing).find("'speed_log.lever_arm'"), std::string::npos)
+      << vessel_error(missing);
+  // A bad key or value: the file, the line and the dotted key.
+  const std::string unknown = replace(
+      oden_toml(), "\n[[imu]]", "\n[speed_log]\nlever_arm = [20, 0, 8.5]\nrate = 1\n\n[[imu]]");
+  EXPECT_NAMES(vessel_error(unknown), (dir_ / "vessel.toml").string(), line_of(unknown, "rate ="),
+               "'speed_log.rate'");
+  const std::string short_arm =
+      replace(oden_toml(), "\n[[imu]]", "\n[speed_log]\nlever_arm = [20, 0]\n\n[[imu]]");
+  EXPECT_NAMES(vessel_error(short_arm), (dir_ / "vessel.toml").string(),
+               line_of(short_arm, "lever_arm = [20, 0]"), "speed_log.lever_arm");
+  const std::string empty = replace(
+      oden_toml(), "\n[[imu]]", "\n[speed_log]\nfile = \"\"\nlever_arm = [20, 0, 8.5]\n\n[[imu]]");
+  EXPECT_NAMES(vessel_error(empty), (dir_ / "vessel.toml").string(), line_of(empty, "file = \"\""),
+               "'speed_log.file'");
+}
+
 // ---- CSV ------------------------------------------------------------------------------------
 
 TEST_F(InputFiles, CsvMissingColumn) {

@@ -113,6 +113,14 @@ struct GnssMount {
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0, origin_alt = 0.0;
 };
 
+// Optional: a speed log (Doppler or electromagnetic), the hull's velocity through the water at
+// its transducer, along and across the hull (README, "The run directory": speed_log.csv).
+struct SpeedLogMount {
+  bool present = false;
+  std::filesystem::path file = "sensors/speed_log.csv";  // relative to the run directory
+  Vec3 lever_arm_b = Vec3::Zero();                       // m, transducer in body axes from CO
+};
+
 // How well the load models' parameters are known: a covariance over named parameters (the keys
 // of ModelParameter), from `iceload identify` or a documented prior on the told model. The aided
 // pipeline adds its effect on the loads to ice_sigma (README, "[model_uncertainty]").
@@ -132,6 +140,7 @@ struct VesselParams {
   SeakeepingParams seakeeping;
   ModelUncertainty model_uncertainty;
   GnssMount gnss;
+  SpeedLogMount speed_log;
   std::vector<ImuMount> imus;
 };
 
