@@ -62,4 +62,8 @@ Vec3 relative_wind_b(const HullState& s, const Vec3& wind_n, const Vec3& l_b) {
   return s.R_nb.transpose() * wind_n - (s.v_b + s.omega_b.cross(l_b));
 }
 
+Vec3 through_water_b(const HullState& s, const Vec3& current_n, const Vec3& l_b) {
+  return s.v_b + s.omega_b.cross(l_b) - s.R_nb.transpose() * current_n;
+}
+
 }  // namespace iceload::sim

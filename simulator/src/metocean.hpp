@@ -50,5 +50,8 @@ class Metocean {
 
 // Air velocity relative to the point l_b of the hull, body axes.
 Vec3 relative_wind_b(const HullState& s, const Vec3& wind_n, const Vec3& l_b);
+// Velocity of the point l_b of the hull through the water (current_n: where the water goes),
+// body axes: v_b + ω_b × l_b − R_nbᵀ c_n (the hull's ν_r = ν − ν_c of Fossen 2021, §10.3, at l_b).
+Vec3 through_water_b(const HullState& s, const Vec3& current_n, const Vec3& l_b);
 
 }  // namespace iceload::sim

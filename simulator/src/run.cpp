@@ -36,6 +36,13 @@ std::string mounting_toml(const SimOptions& o, const std::vector<Vec3>& mounting
 
 VesselParams told_vessel(const SimOptions& o) {
   VesselParams v = o.vessel;
+  // The speed log is the simulator's sensor ([sensors]): told where it is when it logs.
+  v.speed_log = SpeedLogMount{};
+  if (o.sensors.speed_log) {
+    v.speed_log.present = true;
+    v.speed_log.file = rundir::kSpeedLogFile;
+    v.speed_log.lever_arm_b = o.sensors.speed_log_lever_arm_b;
+  }
   const MassProperties mp = mass_properties(v, o.hull);
   const Hydrostatics hs = hydrostatics(make_hull_mesh(v, o.hull));
   SeakeepingParams& k = v.seakeeping;
@@ -77,6 +84,7 @@ VesselParams told_vessel(const SimOptions& o) {
     for (ImuMount& m : v.imus)
       surveyed(m.lever_arm_b);
     surveyed(v.gnss.lever_arm_b);
+    if (v.speed_log.present) surveyed(v.speed_log.lever_arm_b);  // after the others' draws
   }
   v.gnss.has_origin = true;
   v.gnss.origin_lat_deg = o.sensors.origin_lat;
@@ -114,6 +122,10 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
       prop_columns.push_back(c);
   }
   CsvWriter prop(dir / rundir::kPropulsionFile, prop_columns, comment);
+  std::optional<CsvWriter> speed_log;  // only when the ship has one
+  if (o.sensors.speed_log) {
+    speed_log.emplace(dir / rundir::kSpeedLogFile, rundir::speed_log_columns(), comment);
+  }
   // The truth rows are World::Samples' motion and loads, in the columns' order (checked by
   // tests/simulator/test_truth_columns.cpp against motion_columns() and load_columns()).
   CsvWriter motion(dir / rundir::kTruthMotionFile, rundir::truth_motion_columns(), comment);
@@ -172,6 +184,10 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
       std::copy(s.shaft.begin(), s.shaft.end(), row.begin() + 7);
       prop.row(std::span<const double>(row.data(), shafts_logged ? 11 : 7));
     }
+    if (s.speed_log_due && speed_log) {
+      std::copy(s.speed_log.begin(), s.speed_log.end(), row.begin() + 1);
+      speed_log->row(std::span<const double>(row.data(), 3));
+    }
     if (s.truth_due) {
       std::copy(s.motion.begin(), s.motion.end(), row.begin() + 1);
       motion.row(std::span<const double>(row.data(), 1 + s.motion.size()));
@@ -222,6 +238,7 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
   heading.commit();
   wind.commit();
   prop.commit();
+  if (speed_log) speed_log->commit();
   motion.commit();
   loads.commit();
   vessel.commit();

@@ -195,6 +195,15 @@ void read_sensors(TomlTable& t, SensorParams& s, double physics_rate) {
   t.read("torque_sigma", s.torque_sigma, 0.0, 0.5);
   t.read("pd_sigma", s.pd_sigma, 0.0, 1.0);
   read_deg(t, "rudder_sigma", s.rudder_sigma, 0.0, 10.0);
+  // the speed log: its transducer must be under water (z down from CO on the waterplane)
+  t.read("speed_log", s.speed_log);
+  t.read("speed_log_rate", s.speed_log_rate, 0.01, 100.0);
+  t.read("speed_log_sigma", s.speed_log_sigma, 0.0, 1.0);
+  t.read("speed_log_scale_sigma", s.speed_log_scale_sigma, 0.0, 0.1);
+  t.read_vec3("speed_log_lever_arm", s.speed_log_lever_arm_b);
+  if (!(s.speed_log_lever_arm_b.z() > 0.0)) {
+    t.fail("speed_log_lever_arm", "the transducer must be below the waterline (z > 0, down)");
+  }
   for (const auto& [key, rate] : {std::pair<const char*, double>{"imu_rate", s.imu_rate},
                                   {"gnss_rate", s.gnss_rate},
                                   {"heading_rate", s.heading_rate},
@@ -202,6 +211,7 @@ void read_sensors(TomlTable& t, SensorParams& s, double physics_rate) {
                                   {"propulsion_rate", s.propulsion_rate}}) {
     check_rate(t, key, rate, physics_rate);
   }
+  if (s.speed_log) check_rate(t, "speed_log_rate", s.speed_log_rate, physics_rate);
   t.finish();
 }
 

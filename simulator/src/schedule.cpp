@@ -40,6 +40,9 @@ Schedule make_schedule(const SimOptions& opt) {
   s.sensors.heading = ratio_of(run.physics_rate, opt.sensors.heading_rate, "heading");
   s.sensors.wind = ratio_of(run.physics_rate, opt.sensors.wind_rate, "wind");
   s.sensors.propulsion = ratio_of(run.physics_rate, opt.sensors.propulsion_rate, "propulsion");
+  if (opt.sensors.speed_log) {
+    s.sensors.speed_log = ratio_of(run.physics_rate, opt.sensors.speed_log_rate, "speed log");
+  }
   s.contact_every = ratio_of(run.physics_rate, opt.solver.contact_rate, "contact");
   s.control_every = std::max(1, static_cast<int>(std::lround(run.physics_rate / 10.0)));
   s.field_every = std::max(1, static_cast<int>(std::lround(run.physics_rate * 0.5)));

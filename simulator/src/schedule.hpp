@@ -12,7 +12,7 @@ struct Schedule {
   int contact_every = 2;   // Bullet steps
   int field_every = 50;    // ice-field streaming, 2 Hz
   int truth_every = 1;     // truth samples
-  SensorRatios sensors;    // IMU, GNSS, heading, anemometer, propulsion feedback
+  SensorRatios sensors;    // IMU, GNSS, heading, anemometer, propulsion feedback, speed log
 };
 
 // Throws InputError when the physics rate is not positive, the duration negative, or a rate does

@@ -127,6 +127,11 @@ SensorSuite::SensorSuite(const SensorParams& params, const VesselParams& vessel,
   state_.anemometer_rng = Rng(stream_seed(seed, 4));
   state_.propulsion_rng = Rng(stream_seed(seed, 5));
   state_.torque_rng = Rng(stream_seed(seed, 8));
+  // the speed log: its scale-factor error first, then its noise, from its own stream
+  state_.speed_log_rng = Rng(stream_seed(seed, 9));
+  if (params.speed_log && !params.noise_free) {
+    state_.speed_log_scale = params.speed_log_scale_sigma * state_.speed_log_rng.normal();
+  }
   const ImuGrade grade = params.noise_free ? ImuGrade::ideal() : params.imu;
   for (size_t i = 0; i < model_.mounting.size(); ++i) {
     state_.imu_error.emplace_back(grade, params.imu_rate, stream_seed(seed, 100 + i));
@@ -168,7 +173,7 @@ void SensorSuite::sample_imus(long n, const SensorInputs& in, Samples& out) {
   st.imu_count = 0;
 }
 
-// GNSS, heading, anemometer and propulsion feedback at the sample time.
+// GNSS, heading, anemometer, propulsion feedback and the speed log at the sample time.
 void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
   const Model& m = model_;
   const SensorParams& sp = m.p;
@@ -226,6 +231,15 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
         out.shaft[i] = Q;
         out.shaft[2 + i] = 2.0 * kPi * act.rpm[i] / 60.0 * Q;
       }
+    }
+  }
+  // speed log: the transducer's water velocity along and across, (1 + s) v + w
+  if (sp.speed_log && n % m.every.speed_log == 0) {
+    out.speed_log_due = true;
+    const Vec3& v = in.water_at_speed_log_b;
+    for (int i = 0; i < 2; ++i) {
+      const double w = nf ? 0.0 : sp.speed_log_sigma * st.speed_log_rng.normal();
+      out.speed_log[static_cast<size_t>(i)] = (1.0 + st.speed_log_scale) * v[i] + w;
     }
   }
 }

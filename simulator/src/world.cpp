@@ -28,7 +28,7 @@ struct World::Impl {
   const HullForces hull_forces;  // restoring, hydrodynamic, wind loads; the mesh and the mass
   const Schedule schedule;       // the substep and every stage's ratio
   const Integrator integrator;   // the 6-DoF equations
-  SensorSuite sensors;           // IMUs, GNSS, heading, anemometer, propulsion feedback
+  SensorSuite sensors;           // IMUs, GNSS, heading, anemometer, propulsion, speed log
   Metocean metocean;             // the wind and its gusts
   Propulsion propulsion;         // the autopilot, the actuators, the propulsion load
   IceContacts contacts;          // Bullet: the floes and the ice load on the hull
@@ -106,12 +106,14 @@ void World::step() {
   // sensors: what the ship logs, at the new state
   const Vec3 air_anemometer_b =
       relative_wind_b(w.hull, wind_n, w.opt.sensors.anemometer_lever_arm_b);
+  const Vec3 water_speed_log_b =
+      through_water_b(w.hull, w.metocean.current_n(), w.opt.sensors.speed_log_lever_arm_b);
   const PropulsionControlState& pc = w.propulsion.state();
   const std::array<double, 2> torque{pc.shafts[0].torque_nm, pc.shafts[1].torque_nm};
   w.out = Samples{};
   w.sensors.sample(w.k + 1,
                    {w.hull, w.accel.a_b, w.accel.alpha_b, w.propulsion.actuators(),
-                    air_anemometer_b, pc.has_shafts ? &torque : nullptr},
+                    air_anemometer_b, water_speed_log_b, pc.has_shafts ? &torque : nullptr},
                    w.out);
   // truth: what only the simulation knows, over the same intervals
   w.truth.record(w.k + 1, w.hull, w.accel.a_b, w.accel.alpha_b, w.loads, w.out);

@@ -1,7 +1,7 @@
 // The ship's sensors: IMU grades (named presets with datasheet-like numbers) and error models,
-// GNSS, gyrocompass, anemometer and propulsion feedback (SensorSuite). Every stream has its own
-// seeded generator, so adding a sensor or changing one rate leaves the other streams' noise
-// unchanged.
+// GNSS, gyrocompass, anemometer, propulsion feedback and an optional speed log (SensorSuite). Every
+// stream has its own seeded generator, so adding a sensor or changing one rate leaves the other
+// streams' noise unchanged.
 //
 // IMU output (eq. (4), extended): for each sample interval Δ = 1/rate,
 //   f_s = q( (I + S_a) f̄_s + b_a + w_a ),  ω_s = q( (I + S_g) ω̄_s + b_g + w_g ),
@@ -9,6 +9,10 @@
 // scale-factor errors (diagonal) and cross-axis sensitivities (off-diagonal), b = b_GM + b_RW a
 // first-order Gauss–Markov bias instability plus a bias random walk, w white noise of density N
 // (σ = N √rate for an interval mean), q() quantisation to the output LSB.
+//
+// Speed log (optional): the velocity of its transducer through the water in body axes,
+//   v_w_b = v_b + ω_b × r_log − R_nbᵀ c_n,  read as  (1 + s) v_w_b + w  (along and across),
+// with s one scale-factor error per run and w white noise per sample and axis.
 #pragma once
 
 #include <string>
@@ -63,7 +67,14 @@ struct SensorParams {
   double pd_sigma = 0.005;
   double rudder_sigma = 0.2 * kDegToRad;
   double torque_sigma = 0.01;  // relative 1σ of the shaft torque meters (power follows: 2π n Q)
-  bool noise_free = false;     // exact readings (misalignment is kept: it is mounting)
+  // The speed log (docs/simulator.md, "Sensors"): off by default, so runs stay as they were. The
+  // errors of a calibrated Doppler log, well inside IMO A.824(19)'s 2 % of the speed.
+  bool speed_log = false;
+  double speed_log_rate = 1.0;                        // Hz
+  double speed_log_sigma = 0.02;                      // m/s, white noise per sample and axis
+  double speed_log_scale_sigma = 0.005;               // 1σ scale-factor error, drawn once per run
+  Vec3 speed_log_lever_arm_b = Vec3(20.0, 0.0, 8.5);  // m, flush in the flat bottom, forward
+  bool noise_free = false;  // exact readings (misalignment is kept: it is mounting)
 };
 
 // One IMU's error state (seeded, deterministic).
@@ -88,7 +99,7 @@ class ImuErrorModel {
 
 // Physics substeps per sample of each stream.
 struct SensorRatios {
-  int imu = 1, gnss = 100, heading = 10, wind = 100, propulsion = 100;
+  int imu = 1, gnss = 100, heading = 10, wind = 100, propulsion = 100, speed_log = 100;
 };
 
 // What the sensors see at the end of a substep.
@@ -98,13 +109,15 @@ struct SensorInputs {
   const Vec3& alpha_b;               // angular acceleration over the substep
   const PropulsionState& actuators;  // shafts, pitches, rudders
   const Vec3& air_at_anemometer_b;   // air velocity relative to the anemometer, body axes
+  const Vec3& water_at_speed_log_b;  // the speed log's velocity through the water, body axes
   const std::array<double, 2>* shaft_torque = nullptr;  // N m, port, stbd (null: not logged)
 };
 
 // Every sensor of the ship: the IMUs (eqs. (4)-(5): the specific force at each lever arm, interval
 // means in the IMU's own axes, the error model), GNSS at its antenna, the gyrocompass, the
-// anemometer and the propulsion feedback. Streams (of the run's seed): GNSS 2, heading 3,
-// anemometer 4, propulsion 5, the mounting errors 6, IMU i 100 + i.
+// anemometer, the propulsion feedback and the speed log. Streams (of the run's seed): GNSS 2,
+// heading 3, anemometer 4, propulsion 5, the mounting errors 6, torque meters 8, speed log 9,
+// IMU i 100 + i (7 is the lever-arm survey of told_vessel, run.hpp).
 class SensorSuite {
  public:
   SensorSuite(const SensorParams& params, const VesselParams& vessel, const SensorRatios& every,
@@ -130,6 +143,8 @@ class SensorSuite {
     std::vector<Vec3> sum_f, sum_w;  // interval sums, sensor axes
     int imu_count = 0;
     Rng gnss_rng{0}, heading_rng{0}, anemometer_rng{0}, propulsion_rng{0}, torque_rng{0};
+    Rng speed_log_rng{0};
+    double speed_log_scale = 0.0;  // s of (1 + s) v, drawn once
   };
   void sample_imus(long n, const SensorInputs& in, Samples& out);
   void sample_others(long n, const SensorInputs& in, Samples& out);

@@ -51,6 +51,8 @@ struct Samples {
   std::array<double, 6> propulsion{};  // rpm p/s, pd p/s, rudder p/s (deg)
   bool shaft_logged = false;           // the independent truth's shafts: torque and power
   std::array<double, 4> shaft{};       // torque p/s (N m), power p/s (W), with the propulsion
+  bool speed_log_due = false;
+  std::array<double, 2> speed_log{};  // m/s through the water, along and across
   bool truth_due = false;
   std::array<double, 18> motion{};  // truth/motion.csv after t
   std::array<double, 37> loads{};   // truth/loads.csv after t
