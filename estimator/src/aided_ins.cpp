@@ -188,6 +188,27 @@ Eigen::Matrix<double, 1, AidedIns::N> AidedIns::heading_jacobian(const Mat3& R) 
   return H;
 }
 
+Eigen::Matrix<double, 2, AidedIns::N> AidedIns::speed_log_jacobian(const Mat3& R, const Vec3& v_n,
+                                                                   const Vec3& current_n,
+                                                                   const Vec3& l_b) {
+  // v_w = Rᵀ (v − c) + ω × l with R = R̂ Exp(δθ), v = v̂ + δv, ω = ω̂ − δb_g:
+  // Rᵀ x ≈ R̂ᵀ x + [R̂ᵀ x]× δθ, and ω × l = −[l]× ω.
+  Eigen::Matrix<double, 3, N> H = Eigen::Matrix<double, 3, N>::Zero();
+  H.block<3, 3>(0, kTheta) = skew(R.transpose() * (v_n - current_n));
+  H.block<3, 3>(0, kVel) = R.transpose();
+  H.block<3, 3>(0, kBg) = skew(l_b);
+  return H.topRows<2>();
+}
+
+double AidedIns::update_speed_log(const Vec2& v_w, const Vec3& current_n, const Vec3& l_b,
+                                  double sigma) {
+  const Mat3 R = q_nb_.toRotationMatrix();
+  const Vec3 predicted = R.transpose() * (v_n_ - current_n) + omega_b_.cross(l_b);
+  const Eigen::Matrix<double, 2, N> H = speed_log_jacobian(R, v_n_, current_n, l_b);
+  const Eigen::Matrix2d Rm = Eigen::Matrix2d::Identity() * sigma * sigma;
+  return update<2>(v_w - predicted.head<2>(), H, Rm);
+}
+
 double AidedIns::update_heading(double heading, double dt_back) {
   const Mat3 R = q_nb_.toRotationMatrix();
   const Eigen::Matrix<double, 1, N> H = heading_jacobian(R);

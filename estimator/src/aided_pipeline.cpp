@@ -113,9 +113,13 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
 AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Vec3& alpha_b,
                                                        const Vec3& v_b, const Vec3& omega_b,
                                                        const Vec3& euler) const {
-  const double u = v_b.x(), v = v_b.y();
+  // The hydrodynamics and the propellers see the velocity through the water, and so do the
+  // added-mass terms: in a uniform current ν̇_r = a_b − ω × v_r (Fossen (10.1): M_A ν̇_r +
+  // C_A(ν_r) ν_r), so Newton's left-hand side is newton_inertia_load at v_r.
+  const Vec3 v_r = v_b - R_nb_from_euler(euler).transpose() * current_n_;
+  const double u = v_r.x(), v = v_r.y();
   const double psi_dot = (T_euler(euler) * omega_b).z();
-  const Vec6 inertia = newton_inertia_load(body_, a_b, alpha_b, v_b, omega_b);
+  const Vec6 inertia = newton_inertia_load(body_, a_b, alpha_b, v_r, omega_b);
   const Vec3 prop = propulsion_load(vessel_, bseries_, propulsion_->state, u).tau;
   const Vec3 hydro = hydrodynamic_load(vessel_, u, v, psi_dot);
   const Vec3 wind = wind_load(vessel_, wind_->speed, wind_->angle);
@@ -267,6 +271,10 @@ uint32_t AidedPipeline::select_imus(const ImuEpoch& epoch) {
 
 // A skipped update (S did not factorise, NIS NaN) leaves the NIS columns and monitors at the
 // last update that was made.
+void AidedPipeline::on_speed_log(const SpeedLogSample& sample) {
+  if (vessel_.speed_log.present) pending_log_ = sample;
+}
+
 void AidedPipeline::apply_aiding(double t) {
   if (pending_fix_) {
     const double nis = ins_.update_gnss(pending_fix_->second, vessel_.gnss.lever_arm_b,
@@ -285,6 +293,26 @@ void AidedPipeline::apply_aiding(double t) {
       if (auto m = heading_monitor_.add(t, nis_heading_)) report(t, *m);
     }
     pending_heading_.reset();
+  }
+  if (pending_log_) {
+    const Vec3& l_b = vessel_.speed_log.lever_arm_b;
+    const bool gnss = last_fix_ && t - last_fix_->first <= opt_.gnss_outage;
+    if (gnss) {
+      // The current: the GNSS-aided velocity less the log's, in NED (the log's vertical taken as
+      // the INS's: no vertical current); a running mean, then exponential over current_time.
+      const Mat3 R = ins_.R_nb();
+      const Vec3 v_b = R.transpose() * ins_.v_n();
+      const Vec3 w_b = ins_.omega_b().cross(l_b);
+      const Vec3 v_w_b(pending_log_->v_w.x() - w_b.x(), pending_log_->v_w.y() - w_b.y(), v_b.z());
+      const Vec3 c = ins_.v_n() - R * v_w_b;
+      const double dt = last_log_t_ ? std::max(pending_log_->t - *last_log_t_, 1e-3) : 1.0;
+      current_weight_ = std::min(current_weight_ + 1.0, std::max(1.0, opt_.current_time / dt));
+      current_n_ += (Vec3(c.x(), c.y(), 0.0) - current_n_) / current_weight_;
+    } else {
+      ins_.update_speed_log(pending_log_->v_w, current_n_, l_b, opt_.speed_log_sigma);
+    }
+    last_log_t_ = pending_log_->t;
+    pending_log_.reset();
   }
 }
 
@@ -411,7 +439,7 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
         load_jacobians(out.a_b, alpha_b, out.v_b, omega_b, euler, R_nb, ins_.a_b_jacobian());
     const LoadJacobians::Mat J = jacobians_.residual();
     slow_variance_ = (J * ins_.P() * J.transpose()).diagonal();
-    model_variance_ = model_variance(out.v_b, omega_b, euler);
+    model_variance_ = model_variance(out.v_b - R_nb.transpose() * current_n_, omega_b, euler);
     if (keep_history_) {
       node_jacobians_.resize(static_cast<size_t>(jacobian_node_));
       node_jacobians_.back() = jacobians_;
@@ -430,6 +458,7 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
   }
   out.nis_gnss = nis_gnss_;
   out.nis_heading = nis_heading_;
+  out.current_n = current_n_.head<2>();
   return true;
 }
 

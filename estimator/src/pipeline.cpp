@@ -119,6 +119,9 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   aid.read("alpha_bias_walk", g.alpha_bias_walk, 0.0, kBig);
   aid.read("imu_return_time", g.imu_return_time, 0.0, 1e6);
   aid.read("nis_window", g.nis_window, 1.0, 1e6);
+  aid.read("speed_log_sigma", g.speed_log_sigma, 1e-4, 10.0);
+  aid.read("current_time", g.current_time, 1.0, 1e6);
+  aid.read("gnss_outage", g.gnss_outage, 0.1, 1e6);
   AidedInsOptions& n = g.ins;
   aid.read("accel_noise", n.accel_noise, 1e-9, kBig);
   aid.read("gyro_noise", n.gyro_noise, 1e-12, kBig);

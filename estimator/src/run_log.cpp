@@ -61,6 +61,7 @@ class RowSpool {
 struct RunLog::Streams {
   std::vector<CsvReader> imu;
   CsvReader gnss, heading, wind, prop;
+  std::optional<CsvReader> speed_log;  // when vessel.toml has [speed_log]
   std::uintmax_t imu_bytes = 1;
 };
 
@@ -79,12 +80,15 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
       open(run_dir / rundir::kHeadingFile, rundir::heading_columns()),
       open(run_dir / rundir::kWindFile, rundir::wind_columns()),
       open(run_dir / rundir::kPropulsionFile, rundir::propulsion_columns()),
+      std::nullopt,
   });
   for (const ImuMount& m : vessel.imus) {
     CsvOptions csv;
     csv.allow_nan = options_.imu_faults;  // the time column must be finite all the same
     s_->imu.push_back(open(run_dir / m.file, rundir::imu_columns(), csv));
   }
+  if (vessel.speed_log.present)
+    s_->speed_log.emplace(open(run_dir / vessel.speed_log.file, rundir::speed_log_columns()));
   s_->imu_bytes =
       std::max<std::uintmax_t>(1, std::filesystem::file_size(run_dir / vessel.imus[0].file));
 }
@@ -98,6 +102,7 @@ RunLogStats RunLog::play(Pipeline& pipeline,
   RunLogStats stats;
   bool gnss_ok = s.gnss.next(), heading_ok = s.heading.next(), wind_ok = s.wind.next(),
        prop_ok = s.prop.next();
+  bool log_ok = s.speed_log && s.speed_log->next();
   ImuEpoch epoch;
   epoch.count = static_cast<int>(s.imu.size());
   Estimate estimate;
@@ -148,6 +153,7 @@ RunLogStats RunLog::play(Pipeline& pipeline,
       if (heading_ok && s.heading.time() <= t_min) t_min = s.heading.time(), which = 1;
       if (wind_ok && s.wind.time() <= t_min) t_min = s.wind.time(), which = 2;
       if (prop_ok && s.prop.time() <= t_min) t_min = s.prop.time(), which = 3;
+      if (log_ok && s.speed_log->time() <= t_min) t_min = s.speed_log->time(), which = 4;
       if (which < 0) break;
       if (which == 0) {
         const auto v = s.gnss.values();
@@ -162,6 +168,11 @@ RunLogStats RunLog::play(Pipeline& pipeline,
         pipeline.on_wind({s.wind.value(0), s.wind.value(1), s.wind.value(2) * kDegToRad});
         ++stats.winds;
         wind_ok = s.wind.next();
+      } else if (which == 4) {
+        const auto v = s.speed_log->values();
+        pipeline.on_speed_log({v[0], Vec2(v[1], v[2])});
+        ++stats.speed_logs;
+        log_ok = s.speed_log->next();
       } else {
         const auto v = s.prop.values();
         PropulsionSample p;
@@ -324,6 +335,8 @@ void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<d
     row.push_back(e.nis_heading);
     row.push_back(e.nis_load);
     row.push_back(static_cast<double>(e.imus_used));
+    row.push_back(e.current_n.x());
+    row.push_back(e.current_n.y());
   }
   row.push_back(static_cast<double>(e.flags));
 }

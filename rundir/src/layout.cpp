@@ -97,7 +97,8 @@ std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool 
     for (int i = 0; i < 6; ++i) {
       if (dofs[static_cast<size_t>(i)]) c.push_back(load_column("ice_sigma_slow", i));
     }
-    for (const char* name : {"nis_gnss", "nis_heading", "nis_load", "imus"})
+    for (const char* name :
+         {"nis_gnss", "nis_heading", "nis_load", "imus", "current_n", "current_e"})
       c.push_back(name);
   }
   c.push_back("flags");  // numerical health, EstimateFlag bits (estimator/health.hpp); always last

@@ -135,6 +135,31 @@ TEST(InsJacobians, HeadingMatchesCentralDifferences) {
   EXPECT_FALSE(test::jacobian_near(wrong, H_num, 1e-8));
 }
 
+TEST(InsJacobians, SpeedLogMatchesCentralDifferences) {
+  // The water velocity at the transducer, along and across: [Rᵀ (v − c) + ω × l]_{x,y}, with
+  // R = R̂ Exp(δθ), v = v̂ + δv, ω = ω̂ − δb_g, in a current c.
+  const InsPoint x;
+  const Vec3 c_n(0.3, -0.2, 0.0), l_b(20.0, 1.0, 8.5), omega = x.omega_m;
+  auto h = [&](const ErrorState& dx) -> Vec2 {
+    const Mat3 R = x.R * rot_exp(dx.segment<3>(AidedIns::kTheta));
+    const Vec3 v = x.v_n + dx.segment<3>(AidedIns::kVel);
+    const Vec3 w = omega - dx.segment<3>(AidedIns::kBg);
+    return (R.transpose() * (v - c_n) + w.cross(l_b)).head<2>();
+  };
+  const Eigen::Matrix<double, 2, N> H = AidedIns::speed_log_jacobian(x.R, x.v_n, c_n, l_b);
+  const Eigen::Matrix<double, 2, N> H_num = test::numerical_jacobian<2, N>(h, ErrorState::Zero());
+  // Linear in δv and δb_g, smooth in δθ at velocities of metres per second: the central
+  // differences' error ≈ 1e-9. Tolerance 1e-7; a wrong sign of the [l]× block (≈ 8.5) or of the
+  // attitude block (≈ 6) exceeds it by far.
+  EXPECT_TRUE(test::jacobian_near(H, H_num, 1e-7));
+  Eigen::Matrix<double, 2, N> wrong = H;
+  wrong.block<2, 3>(0, AidedIns::kBg) *= -1.0;
+  EXPECT_FALSE(test::jacobian_near(wrong, H_num, 1e-7));
+  wrong = H;
+  wrong.block<2, 3>(0, AidedIns::kTheta) *= -1.0;
+  EXPECT_FALSE(test::jacobian_near(wrong, H_num, 1e-7));
+}
+
 TEST(InsJacobians, AccelerationMatchesCentralDifferences) {
   const InsPoint x;
   // a_b of the INS after one very short interval from the perturbed point: dt = 1e-6 s keeps

@@ -49,10 +49,11 @@ TEST(Layout, EstimateColumnsFollowTheDofsAndTheUncertainty) {
   EXPECT_EQ(paper[paper.size() - 2], "ice_N");
   EXPECT_EQ(paper.back(), "flags");  // numerical health, always last
   const std::vector<std::string> aided = estimate_columns(xyn, true);
-  ASSERT_EQ(aided.size(), paper.size() + 3 + 3 + 4);
+  ASSERT_EQ(aided.size(), paper.size() + 3 + 3 + 4 + 2);
   EXPECT_EQ(aided[paper.size() - 1], "ice_sigma_X");
   EXPECT_EQ(aided[paper.size() + 2], "ice_sigma_slow_X");
-  EXPECT_EQ(aided[aided.size() - 2], "imus");
+  EXPECT_EQ(aided[aided.size() - 4], "imus");
+  EXPECT_EQ(aided[aided.size() - 2], "current_e");
   EXPECT_EQ(aided.back(), "flags");
   EXPECT_EQ(load_column("ice_sigma", 3), "ice_sigma_K");
   EXPECT_TRUE(is_moment(3) && !is_moment(2));

@@ -77,7 +77,9 @@ OpenWaterLog record_open_water_log(const std::filesystem::path& run_dir, const V
     if (b.n > 0 && t0 != b.t0) flush();
     if (b.n == 0) b.t0 = t0;
     ++b.n;
-    b.v += e.v_b;
+    // The velocity through the water (the aided pipeline's current; zero without a speed log).
+    const Vec3 c_n(e.current_n.x(), e.current_n.y(), 0.0);
+    b.v += e.v_b - R_nb_from_euler(e.euler).transpose() * c_n;
     b.psi_dot += (T_euler(e.euler) * e.omega_b).z();
     b.inertia += xyn(e.inertia);
     b.wind += xyn(e.wind);

@@ -98,6 +98,10 @@ class AidedIns {
   double update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back = 0.0);
   // Gyrocompass heading (rad). Returns the NIS (1 dof).
   double update_heading(double heading, double dt_back = 0.0);
+  // A speed log at lever arm l_b: the water velocity along and across the hull,
+  // z = [R̂ᵀ (v_n − c_n) + ω_b × l_b]_{x,y}, with the current c_n (NED, m/s) taken as known and
+  // σ per axis. Returns the NIS (2 dof).
+  double update_speed_log(const Vec2& v_w, const Vec3& current_n, const Vec3& l_b, double sigma);
   // Updates skipped so far because S did not factorise (they return NaN for the NIS).
   long factorisation_failures() const { return failures_; }
 
@@ -106,6 +110,9 @@ class AidedIns {
   static Eigen::Matrix<double, 3, N> gnss_jacobian(const Mat3& R_nb, const Vec3& l_b,
                                                    double dt_back);
   static Eigen::Matrix<double, 1, N> heading_jacobian(const Mat3& R_nb);
+  // ∂z/∂δx of update_speed_log: R̂ᵀ in δv, [R̂ᵀ(v_n − c_n)]× in δθ, [l_b]× in δb_g.
+  static Eigen::Matrix<double, 2, N> speed_log_jacobian(const Mat3& R_nb, const Vec3& v_n,
+                                                        const Vec3& current_n, const Vec3& l_b);
 
   const Eigen::Quaterniond& q_nb() const { return q_nb_; }
   Mat3 R_nb() const { return q_nb_.toRotationMatrix(); }

@@ -83,6 +83,11 @@ class AidedPipeline final : public Pipeline {
   void on_heading(const HeadingSample& sample) override;
   void on_wind(const WindSample& sample) override;
   void on_propulsion(const PropulsionSample& sample) override;
+  // With a speed log: the current (water over ground) is its reading against the GNSS-aided
+  // velocity, averaged over current_time; the loads' hydrodynamics use the velocity through the
+  // water; in a GNSS outage the log aids the INS velocity, the current held.
+  void on_speed_log(const SpeedLogSample& sample) override;
+  const Vec3& current_n() const { return current_n_; }
   bool on_imu(const ImuEpoch& epoch, Estimate& out) override;
 
   const AidedIns& ins() const { return ins_; }
@@ -155,6 +160,10 @@ class AidedPipeline final : public Pipeline {
   std::optional<PropulsionSample> propulsion_;
   std::optional<std::pair<double, Vec3>> last_fix_, pending_fix_;  // time, antenna NED
   std::optional<std::pair<double, Vec3>> init_fix_;
+  std::optional<SpeedLogSample> pending_log_;
+  Vec3 current_n_ = Vec3::Zero();  // water over ground, NED (zero without a speed log)
+  double current_weight_ = 0.0;    // samples in the current's mean so far (1/n, then dt/τ)
+  std::optional<double> last_log_t_;
   // Angular-acceleration bias of the WLS solution against the differentiated gyros.
   AlphaBiasFilter alpha_bias_;
   double nis_gnss_ = std::nan(""), nis_heading_ = std::nan("");

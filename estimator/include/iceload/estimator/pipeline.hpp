@@ -45,6 +45,8 @@ class Pipeline {
   virtual void on_heading(const HeadingSample& sample) = 0;
   virtual void on_wind(const WindSample& sample) = 0;
   virtual void on_propulsion(const PropulsionSample& sample) = 0;
+  // A speed log's reading (vessel.toml [speed_log]); pipelines that do not use one ignore it.
+  virtual void on_speed_log(const SpeedLogSample& sample) { (void)sample; }
   // Processes one IMU epoch; returns true and fills `out` once the filters are initialised and
   // every load input has arrived.
   virtual bool on_imu(const ImuEpoch& epoch, Estimate& out) = 0;
@@ -94,6 +96,12 @@ struct AidedOptions {
   double alpha_bias_walk = 1.0e-7;      // rad/s²/√s, random walk of the WLS α bias
   double imu_return_time = 1.0;         // s of valid data before a dropped IMU is taken back
   double nis_window = 60.0;             // s, averaging window of the NIS monitor
+  // The speed log (vessel.toml [speed_log]): its 1σ per axis as the filter takes it (noise and
+  // scale error together), the averaging time of the current it measures against GNSS, and the
+  // GNSS silence after which it aids the INS instead.
+  double speed_log_sigma = 0.05;  // m/s
+  double current_time = 300.0;    // s
+  double gnss_outage = 3.0;       // s
 };
 
 // Tuning of every pipeline, with documented defaults (README, "Estimator options").

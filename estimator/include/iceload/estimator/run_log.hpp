@@ -25,6 +25,7 @@ struct RunLogOptions {
 struct RunLogStats {
   double t_first = 0.0, t_last = 0.0;
   long imu_epochs = 0, gnss_fixes = 0, headings = 0, winds = 0, propulsions = 0, estimates = 0;
+  long speed_logs = 0;
 };
 
 class RunLog {

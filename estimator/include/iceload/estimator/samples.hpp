@@ -51,6 +51,13 @@ struct WindSample {
   double angle = 0.0;  // rad, MWV relative: clockwise from the bow, where the wind comes from
 };
 
+// A speed log: the water-relative velocity of its transducer along (+ forward) and across
+// (+ starboard) the hull, m/s.
+struct SpeedLogSample {
+  double t = 0.0;
+  Vec2 v_w = Vec2::Zero();
+};
+
 struct PropulsionSample {
   double t = 0.0;
   PropulsionState state;
@@ -90,7 +97,8 @@ struct Estimate {
   double nis_heading = std::numeric_limits<double>::quiet_NaN();  // last heading update (1 dof)
   double nis_load = std::numeric_limits<double>::quiet_NaN();     // load residual (1 dof per DoF)
   int imus_used = 0;                                              // IMUs in this epoch's solution
-  std::uint32_t flags = 0;  // numerical health, EstimateFlag bits (health.hpp); 0 = healthy
+  Vec2 current_n = Vec2::Zero();  // the water's velocity over ground, north and east, m/s (aided)
+  std::uint32_t flags = 0;        // numerical health, EstimateFlag bits (health.hpp); 0 = healthy
 };
 
 }  // namespace iceload
