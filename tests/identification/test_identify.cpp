@@ -11,6 +11,7 @@
 #include "iceload/estimator/load_models.hpp"
 #include "iceload/estimator/model_parameters.hpp"
 #include "iceload/identification/identify.hpp"
+#include "support/cli.hpp"
 
 namespace iceload::identification {
 namespace {
@@ -184,6 +185,31 @@ TEST(Identify, RefusesNoOpenWaterTooLittleAndNoExcitation) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no excitation"), std::string::npos) << e.what();
   }
+}
+
+TEST(IdentifyCli, RefusesWithTheReasonAndWritesNothing) {
+  // The bundled example is one minute of an analytic transit: too short to identify from.
+  namespace fs = std::filesystem;
+  const fs::path dir = test::fresh_dir("identify_cli");
+  const fs::path out = dir / "identified.toml";
+  const std::string example =
+      (fs::path(ICELOAD_SOURCE_DIR) / "scenarios/examples/analytic_transit").string();
+  const test::CliResult r = test::run_cli("identify " + example + " -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("identify: "), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // Unpaired windows and an unknown parameter name the option.
+  const test::CliResult pairs =
+      test::run_cli("identify " + example + " --from 10 -o " + out.string());
+  EXPECT_EQ(pairs.status, 1);
+  EXPECT_NE(pairs.output.find("--from"), std::string::npos) << pairs.output;
+  const test::CliResult fix =
+      test::run_cli("identify " + example + " --fix propulsion.pitch -o " + out.string());
+  EXPECT_EQ(fix.status, 1);
+  EXPECT_NE(fix.output.find("--fix: unknown parameter 'propulsion.pitch'"), std::string::npos)
+      << fix.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
 }
 
 TEST(IceFree, StrikesEndTheOpenWaterAndShortGapsAreNotWindows) {
