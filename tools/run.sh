@@ -5,8 +5,9 @@
 # calibrate, identify the ship from the open water, estimate with the aided pipeline and the
 # identified model, score against the truth, then (--compare) estimate and score the same log with
 # paper, aided and aided --smooth, each told the operator's model and the identified one, and
-# write the HTML report. Results: runs/oden_transit/ (report/index.html, metrics.json,
-# estimate.csv, identification.txt, vessel.identified.toml, compare/, truth/, sensors/)
+# write the HTML report. About 5.5 minutes after the build (5 min 26 s measured in a clean clone).
+# Results: runs/oden_transit/ (report/index.html, metrics.json, estimate.csv, identification.txt,
+# vessel.identified.toml, compare/, truth/, sensors/)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
