@@ -290,9 +290,9 @@ TEST(ClosedLoopIndependentTruth, IceEdgeShort) {
 
 TEST(ClosedLoopIdentification, OdenTransitShort) {
   // The ship learnt from 330 s of open water (6, 4 and 7 m/s, a 20° turn), then 270 s in ice.
-  // Measured (scenario seed): ice-free seconds precision 0.997, recall 1.000; mean surge error
-  // aided causal −3.9 % identified against −18.9 % told, smoothed −1.9 %; 0.2 Hz correlation
-  // smoothed identified X 0.996, Y 0.975 (N 0.896). Bounds: the targets (5 % causal,
+  // Measured (scenario seed): ice-free seconds precision 0.992, recall 0.989; mean surge error
+  // aided causal −4.0 % identified against −18.9 % told, smoothed −2.0 %; 0.2 Hz correlation
+  // smoothed identified X 0.997, Y 0.974 (N 0.897). Bounds: the targets (5 % causal,
   // 3 % smoothed, 0.95 / 0.9), and the told model at least 10 % off (what identification is for).
   fs::path dir;
   const Scores s = run_library("oden_transit_short", &dir, 0, sim::TruthModel::independent);
