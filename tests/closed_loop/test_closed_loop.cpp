@@ -290,8 +290,7 @@ TEST(ClosedLoopIndependentTruth, IceEdgeShort) {
 
 TEST(ClosedLoopIdentification, OdenTransitShort) {
   // The ship learnt from 330 s of open water (6, 4 and 7 m/s, a 20° turn), then 270 s in ice.
-  // Measured (scenario seed): ice-free seconds precision and recall ≥ 0.99 (0.992 / 0.989 on the
-  // sweep's t = 0.1, w = 0.15 case of this scenario); mean surge error
+  // Measured (scenario seed): ice-free seconds precision 0.996, recall 0.989; mean surge error
   // aided causal −4.0 % identified against −18.9 % told, smoothed −2.0 %; 0.2 Hz correlation
   // smoothed identified X 0.997, Y 0.974 (N 0.897). Bounds: the targets (5 % causal,
   // 3 % smoothed, 0.95 / 0.9), and the told model at least 10 % off (what identification is for).
