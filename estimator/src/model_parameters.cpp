@@ -66,8 +66,9 @@ ModelUncertainty told_model_prior(const VesselParams& vessel) {
   for (Eigen::Index i = 0; i < n; ++i) {
     const ModelParameterInfo& p = list[static_cast<size_t>(i)];
     u.names.emplace_back(p.key);
-    const double s =
-        p.prior_relative ? p.prior_sigma * std::abs(model_parameter(vessel, p.key)) : p.prior_sigma;
+    // Relative priors at the told value; where the told value is 0, the same number absolute.
+    const double rel = p.prior_sigma * std::abs(model_parameter(vessel, p.key));
+    const double s = p.prior_relative && rel > 0.0 ? rel : p.prior_sigma;
     u.covariance(i, i) = s * s;
   }
   return u;

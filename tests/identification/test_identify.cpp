@@ -100,6 +100,20 @@ TEST(Identify, RecoversTheShipItWasMadeWithWithinItsSigma) {
   EXPECT_LT(id.rms_fitted.x(), 1.1 * 2.58e3);
 }
 
+TEST(Identify, AToldZeroWithARelativePriorStaysFinite) {
+  // A told drag coefficient of 0: its relative prior would be 0 wide; the absolute one is used.
+  VesselParams told = oden_vessel();
+  told.hydro.yaw_drag = 0.0;
+  const Identification id = identify({synthetic_log(true_ship(), 900.0, 8)}, told, {});
+  for (const FittedParameter& p : id.parameters) {
+    EXPECT_TRUE(std::isfinite(p.value)) << p.key;
+    EXPECT_TRUE(std::isfinite(p.sigma)) << p.key;
+  }
+  EXPECT_TRUE(id.vessel.model_uncertainty.covariance.allFinite());
+  const ModelUncertainty prior = told_model_prior(told);
+  EXPECT_GT(prior.covariance.diagonal().minCoeff(), 0.0);
+}
+
 TEST(Identify, ReportedCovarianceHoldsOverRealisations) {
   // Monte-Carlo: over 16 noise realisations, the mean of (θ̂ − θ)ᵀ Σ⁻¹ (θ̂ − θ) / m over the
   // fitted parameters is 1 when Σ is right. Its spread over 16 × m (≈ 100) χ² terms is ±0.15;

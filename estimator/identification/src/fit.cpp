@@ -42,13 +42,18 @@ struct Coordinates {
   bool inverse(size_t k) const { return info[k].key.find("time_constant") != std::string::npos; }
   // One unit of θ: the prior σ (of x for a time constant, else of the value).
   double scale(size_t k) const { return info[k].prior_sigma; }
+  // One unit of θ in the value's own units (not for a time constant): a relative prior at the
+  // told value, or the absolute one where the told value is 0.
+  double unit(size_t k) const {
+    const double rel = scale(k) * std::abs(told[k]);
+    return info[k].prior_relative && rel > 0.0 ? rel : scale(k);
+  }
   double value(size_t k, double theta) const {
     if (inverse(k)) {
       const double x = std::max(1.0 + theta * scale(k), told[k] / info[k].max);
       return std::clamp(told[k] / x, info[k].min, info[k].max);
     }
-    const double s = info[k].prior_relative ? scale(k) * std::abs(told[k]) : scale(k);
-    return told[k] + theta * s;
+    return told[k] + theta * unit(k);
   }
   // d value / d θ at θ (for σ in vessel.toml units).
   double slope(size_t k, double theta) const {
@@ -57,8 +62,7 @@ struct Coordinates {
   }
   std::pair<double, double> bounds(size_t k) const {
     if (inverse(k)) return {(told[k] / info[k].max - 1.0) / scale(k), 1e3};
-    const double s = info[k].prior_relative ? scale(k) * std::abs(told[k]) : scale(k);
-    return {(info[k].min - told[k]) / s, (info[k].max - told[k]) / s};
+    return {(info[k].min - told[k]) / unit(k), (info[k].max - told[k]) / unit(k)};
   }
   void apply(VesselParams& v, const double* theta) const {
     for (size_t k = 0; k < info.size(); ++k)

@@ -27,7 +27,8 @@ double& model_parameter(VesselParams& vessel, std::string_view key);
 double model_parameter(const VesselParams& vessel, std::string_view key);
 
 // The documented prior on the told model: every parameter of model_parameters(), uncorrelated,
-// with its prior_sigma (relative ones at the told value). source = "prior".
+// with its prior_sigma (relative ones at the told value; where that is 0, absolute).
+// source = "prior".
 ModelUncertainty told_model_prior(const VesselParams& vessel);
 
 }  // namespace iceload
