@@ -105,6 +105,12 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
     R_bs_[k] = R_nb_from_euler(vessel_.imus[k].installation);
   }
   mask_ = wls_.all_mask();
+  // The load model's copy the parameter Jacobian perturbs, and each parameter's field in it.
+  model_vessel_ = vessel_;
+  model_vessel_.imus.clear();
+  for (const std::string& key : model_.names)
+    model_params_.push_back(
+        {&model_parameter(model_vessel_, key), key.rfind("propulsion.", 0) == 0});
   if (vessel_.gnss.has_origin) {
     ned_.emplace(vessel_.gnss.origin_lat_deg, vessel_.gnss.origin_lon_deg, vessel_.gnss.origin_alt);
   }
@@ -138,30 +144,31 @@ AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Ve
 // Σ_load = J Σ_θ Jᵀ with J = ∂(prop + hydro)/∂θ by central differences in each parameter, at
 // a step of 10⁻³ of its σ (the loads are smooth in every parameter; the step only has to stay
 // inside the parser's range, which it does for σ below a thousandth of the range).
-Vec4 AidedPipeline::model_variance(const Vec3& v_b, const Vec3& omega_b, const Vec3& euler) const {
+Vec4 AidedPipeline::model_variance(const Vec3& v_b, const Vec3& omega_b, const Vec3& euler) {
   const auto m = static_cast<Eigen::Index>(model_.names.size());
   if (m == 0) return Vec4::Zero();
   const double u = v_b.x(), v = v_b.y();
   const double psi_dot = (T_euler(euler) * omega_b).z();
-  auto loads = [&](const VesselParams& p) {
-    return Vec3(propulsion_load(p, bseries_, propulsion_->state, u).tau +
-                hydrodynamic_load(p, u, v, psi_dot));
+  // Each parameter is in the propulsion or in the hydrodynamic load: only that one is evaluated,
+  // on the model copy whose fields model_params_ points into.
+  auto load = [&](bool prop) {
+    return prop ? Vec3(propulsion_load(model_vessel_, bseries_, propulsion_->state, u).tau)
+                : hydrodynamic_load(model_vessel_, u, v, psi_dot);
   };
   Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
-  VesselParams p = vessel_;
   for (Eigen::Index k = 0; k < m; ++k) {
-    const std::string& key = model_.names[static_cast<size_t>(k)];
-    const double x0 = model_parameter(vessel_, key);
+    const ModelParam& p = model_params_[static_cast<size_t>(k)];
+    double& x = *p.value;
+    const double x0 = x;
     const double h = std::max(1e-3 * std::sqrt(model_.covariance(k, k)), 1e-9 * std::abs(x0));
     if (!(h > 0.0)) {
       J.col(k).setZero();
       continue;
     }
-    double& x = model_parameter(p, key);
     x = x0 + h;
-    const Vec3 plus = loads(p);
+    const Vec3 plus = load(p.propulsion);
     x = x0 - h;
-    const Vec3 minus = loads(p);
+    const Vec3 minus = load(p.propulsion);
     x = x0;
     J.col(k) = (plus - minus) / (2.0 * h);
   }
@@ -439,7 +446,11 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
         load_jacobians(out.a_b, alpha_b, out.v_b, omega_b, euler, R_nb, ins_.a_b_jacobian());
     const LoadJacobians::Mat J = jacobians_.residual();
     slow_variance_ = (J * ins_.P() * J.transpose()).diagonal();
-    model_variance_ = model_variance(out.v_b - R_nb.transpose() * current_n_, omega_b, euler);
+    // The parameters' share changes with the operating point only: refreshed once a second.
+    if (!(epoch.t - t_model_ < 1.0)) {
+      model_variance_ = model_variance(out.v_b - R_nb.transpose() * current_n_, omega_b, euler);
+      t_model_ = epoch.t;
+    }
     if (keep_history_) {
       node_jacobians_.resize(static_cast<size_t>(jacobian_node_));
       node_jacobians_.back() = jacobians_;

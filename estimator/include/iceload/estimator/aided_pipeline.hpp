@@ -67,6 +67,9 @@ class NisMonitor {
 class AidedPipeline final : public Pipeline {
  public:
   AidedPipeline(const VesselParams& vessel, const PipelineOptions& options);
+  // It points into itself (model_params_ into model_vessel_): not copied.
+  AidedPipeline(const AidedPipeline&) = delete;
+  AidedPipeline& operator=(const AidedPipeline&) = delete;
 
   PipelineKind kind() const override { return PipelineKind::aided; }
   // X, Y, N; and K when the vessel has a [seakeeping] table.
@@ -116,7 +119,7 @@ class AidedPipeline final : public Pipeline {
     Mat residual() const { return inertia - prop - hydro; }
   };
   // The variance (X, Y, K, N) of prop + hydro from the models' parameter covariance (model_).
-  Vec4 model_variance(const Vec3& v_b, const Vec3& omega_b, const Vec3& euler) const;
+  Vec4 model_variance(const Vec3& v_b, const Vec3& omega_b, const Vec3& euler);
   // What the smoother needs of each estimate row.
   struct RowRecord {
     long node = 0;  // INS node (and Jacobians) the row belongs to
@@ -141,6 +144,12 @@ class AidedPipeline final : public Pipeline {
   // How well the load models' parameters are known: vessel.toml [model_uncertainty], or the
   // told-model prior (model_parameters.hpp) when the vessel has none.
   ModelUncertainty model_;
+  struct ModelParam {
+    double* value;    // the field of model_vessel_
+    bool propulsion;  // in the propulsion load (else the hydrodynamic one)
+  };
+  VesselParams model_vessel_;  // the told load model, perturbed parameter by parameter
+  std::vector<ModelParam> model_params_;
   WlsAccelerometer wls_;
   std::array<Mat3, kMaxImus> R_bs_;
   RigidBodyModel body_;
@@ -173,6 +182,7 @@ class AidedPipeline final : public Pipeline {
   LoadJacobians jacobians_;
   Vec4 slow_variance_ = Vec4::Zero();   // INS errors through the loads
   Vec4 model_variance_ = Vec4::Zero();  // the parameters through the loads
+  double t_model_ = -1e300;             // when model_variance_ was last computed
   // Numerical health: failures already counted, flags for the next row.
   long seen_ins_failures_ = 0, seen_load_failures_ = 0;
   std::uint32_t pending_flags_ = 0;
