@@ -303,6 +303,25 @@ void AidedPipeline::apply_aiding(double t) {
   }
   if (pending_log_) {
     const Vec3& l_b = vessel_.speed_log.lever_arm_b;
+    // A glitch is dropped and counted: a reading that is not finite or above 25 m/s, or, once the
+    // current has settled (10 samples), more than 2 m/s (40σ) from the water velocity predicted.
+    const Vec3 predicted =
+        ins_.R_nb().transpose() * (ins_.v_n() - current_n_) + ins_.omega_b().cross(l_b);
+    const Vec2& z = pending_log_->v_w;
+    const bool plausible = z.allFinite() && z.norm() <= 25.0 &&
+                           (current_weight_ < 10.0 || (z - predicted.head<2>()).norm() <= 2.0);
+    if (!plausible) {
+      // Told at the first and at each power of ten, with the reading.
+      const long n = ++dropped_logs_;
+      if (n == 1 || n == 10 || n == 100 || n == 1000 || n % 10000 == 0)
+        report(t, fmt::format("speed log reading ({:.3g}, {:.3g}) m/s implausible (predicted "
+                              "({:.2f}, {:.2f})): dropped; {} so far",
+                              z.x(), z.y(), predicted.x(), predicted.y(), n));
+      pending_log_.reset();
+    }
+  }
+  if (pending_log_) {
+    const Vec3& l_b = vessel_.speed_log.lever_arm_b;
     const bool gnss = last_fix_ && t - last_fix_->first <= opt_.gnss_outage;
     if (gnss) {
       // The current: the GNSS-aided velocity less the log's, in NED (the log's vertical taken as

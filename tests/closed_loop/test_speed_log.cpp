@@ -81,12 +81,35 @@ TEST(SpeedLog, MeasuresTheCurrentAndBridgesAGnssOutage) {
     out += line + "\n";
   }
   test::write_file(dir / "sensors/gnss.csv", out);
+  // Two glitches of the log inside the outage: a wild reading and a 3 m/s jump.
+  {
+    std::istringstream log(test::read_file(dir / "sensors/speed_log.csv"));
+    std::string glitched;
+    while (std::getline(log, line)) {
+      const bool data = !line.empty() && line[0] != '#' && line[0] != 't';
+      if (data) {
+        const double t = std::stod(line.substr(0, line.find(',')));
+        if (std::abs(t - 140.0) < 0.5) line = line.substr(0, line.find(',')) + ",1e6,-3e5";
+        if (std::abs(t - 150.0) < 0.5) line = line.substr(0, line.find(',')) + ",9.0,0.0";
+      }
+      glitched += line + "\n";
+    }
+    test::write_file(dir / "sensors/speed_log.csv", glitched);
+  }
   const VesselParams with_log = parse_vessel_toml(dir / "vessel.toml");
   VesselParams without = with_log;
   without.speed_log.present = false;
   EstimateRequest request;
   request.pipeline = PipelineKind::aided;
+  std::vector<std::string> events;
+  request.on_event = [&](double, const std::string& m) { events.push_back(m); };
   estimate_run_directory(dir, with_log, request, dir / "with_log.csv");
+  // Both glitches dropped and told (the first, then the count stays below 10).
+  bool told = false;
+  for (const std::string& m : events)
+    told = told || m.find("speed log reading") != std::string::npos;
+  EXPECT_TRUE(told);
+  request.on_event = {};
   estimate_run_directory(dir, without, request, dir / "without_log.csv");
   const double rms_with = surge_velocity_rms(dir, dir / "with_log.csv", 120.0, 180.0);
   const double rms_without = surge_velocity_rms(dir, dir / "without_log.csv", 120.0, 180.0);

@@ -173,6 +173,7 @@ class AidedPipeline final : public Pipeline {
   Vec3 current_n_ = Vec3::Zero();  // water over ground, NED (zero without a speed log)
   double current_weight_ = 0.0;    // samples in the current's mean so far (1/n, then dt/τ)
   std::optional<double> last_log_t_;
+  long dropped_logs_ = 0;  // implausible speed-log readings dropped
   // Angular-acceleration bias of the WLS solution against the differentiated gyros.
   AlphaBiasFilter alpha_bias_;
   double nis_gnss_ = std::nan(""), nis_heading_ = std::nan("");
