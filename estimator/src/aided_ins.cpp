@@ -119,8 +119,8 @@ void AidedIns::flush_covariance() {
 
 template <int M>
 double AidedIns::update(const Eigen::Matrix<double, M, 1>& residual,
-                        const Eigen::Matrix<double, M, N>& H,
-                        const Eigen::Matrix<double, M, M>& R) {
+                        const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R,
+                        double gate) {
   flush_covariance();
   using MatMN = Eigen::Matrix<double, M, N>;
   const MatMN HP = H * P_;
@@ -132,6 +132,7 @@ double AidedIns::update(const Eigen::Matrix<double, M, 1>& residual,
     return std::numeric_limits<double>::quiet_NaN();
   }
   const double nis = residual.dot(llt.solve(residual));
+  if (!(nis <= gate)) return nis;  // gated: not applied
   const Eigen::Matrix<double, N, M> K = llt.solve(HP).transpose();
   // Joseph form keeps P symmetric and positive.
   const Cov IKH = Cov::Identity() - K * H;
@@ -158,7 +159,7 @@ void AidedIns::inject(const Eigen::Matrix<double, N, 1>& dx) {
   P_ = G * P_ * G.transpose();
 }
 
-double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back) {
+double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double gate) {
   const Mat3 R = q_nb_.toRotationMatrix();
   const Vec3 predicted = p_n_ - dt_back * v_n_ + R * l_b;
   const Eigen::Matrix<double, 3, N> H = gnss_jacobian(R, l_b, dt_back);
@@ -166,7 +167,15 @@ double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_bac
   Rm.diagonal() << opt_.sigma_gnss_horizontal * opt_.sigma_gnss_horizontal,
       opt_.sigma_gnss_horizontal * opt_.sigma_gnss_horizontal,
       opt_.sigma_gnss_vertical * opt_.sigma_gnss_vertical;
-  return update<3>(p_ant_n - predicted, H, Rm);
+  return update<3>(p_ant_n - predicted, H, Rm, gate);
+}
+
+void AidedIns::reset_position(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double sigma) {
+  flush_covariance();
+  P_.middleRows<3>(kPos).setZero();
+  P_.middleCols<3>(kPos).setZero();
+  P_.block<3, 3>(kPos, kPos) = sigma * sigma * Mat3::Identity();
+  update_gnss(p_ant_n, l_b, dt_back);
 }
 
 Eigen::Matrix<double, 3, AidedIns::N> AidedIns::gnss_jacobian(const Mat3& R, const Vec3& l_b,
@@ -209,7 +218,7 @@ double AidedIns::update_speed_log(const Vec2& v_w, const Vec3& current_n, const 
   return update<2>(v_w - predicted.head<2>(), H, Rm);
 }
 
-double AidedIns::update_heading(double heading, double dt_back) {
+double AidedIns::update_heading(double heading, double dt_back, double gate) {
   const Mat3 R = q_nb_.toRotationMatrix();
   const Eigen::Matrix<double, 1, N> H = heading_jacobian(R);
   const double psi_rate = (T_euler(euler_from_R_nb(R)) * omega_b_).z();
@@ -217,7 +226,7 @@ double AidedIns::update_heading(double heading, double dt_back) {
   Eigen::Matrix<double, 1, 1> r, Rm;
   r(0) = wrap_pi(heading - predicted);
   Rm(0) = opt_.sigma_heading * opt_.sigma_heading;
-  return update<1>(r, H, Rm);
+  return update<1>(r, H, Rm, gate);
 }
 
 std::vector<AidedIns::SmoothedNode> AidedIns::smooth() const {

@@ -94,6 +94,10 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
       model_(vessel.model_uncertainty.present ? vessel.model_uncertainty
                                               : told_model_prior(vessel)),
       wls_(lever_arms(vessel), accel_sigmas(vessel, options.aided), options.max_condition),
+      fault_detector_(lever_arms(vessel), accel_sigmas(vessel, options.aided),
+                      options.aided.sigma_gyro, options.aided.imu_faults),
+      gnss_gate_(3, options.gates.p_gnss, options.gates.gnss_reset_after),
+      heading_gate_(1, options.gates.p_heading, options.gates.heading_reset_after),
       body_(rigid_body_model(vessel)),
       dofs_{true, true, false, vessel.seakeeping.present, false, true},
       ins_(options.aided.ins, vessel.env.gravity, latitude_of(vessel)),
@@ -283,21 +287,64 @@ void AidedPipeline::on_speed_log(const SpeedLogSample& sample) {
 }
 
 void AidedPipeline::apply_aiding(double t) {
+  // Tells a gated update: the first, each power of ten, and every reset.
+  auto tell = [&](const char* what, const InnovationGate& gate, bool reset) {
+    const long n = gate.rejected();
+    if (reset) {
+      report(t, fmt::format("{}: {} rejected in a row (NIS above {:.1f}): restarted at the sensor",
+                            what, n, gate.threshold()));
+    } else if (n == 1 || n == 10 || n == 100 || n == 1000 || n % 10000 == 0) {
+      report(t, fmt::format("{} rejected by the innovation gate (NIS above {:.1f}): {} so far",
+                            what, gate.threshold(), n));
+    }
+  };
   if (pending_fix_) {
-    const double nis = ins_.update_gnss(pending_fix_->second, vessel_.gnss.lever_arm_b,
-                                        std::max(0.0, t - pending_fix_->first));
-    if (!std::isnan(nis)) {
-      nis_gnss_ = nis;
-      if (auto m = gnss_monitor_.add(t, nis_gnss_)) report(t, *m);
+    const Vec3& l_b = vessel_.gnss.lever_arm_b;
+    const double dt_back = std::max(0.0, t - pending_fix_->first);
+    const double nis = ins_.update_gnss(pending_fix_->second, l_b, dt_back, gnss_gate_.threshold());
+    switch (gnss_gate_.judge(nis)) {
+      case InnovationGate::Verdict::accepted:
+        nis_gnss_ = nis;
+        t_gnss_used_ = pending_fix_->first;
+        if (auto m = gnss_monitor_.add(t, nis_gnss_)) report(t, *m);
+        break;
+      case InnovationGate::Verdict::rejected:
+        pending_quality_ |= kQualityGnssRejected;
+        tell("GNSS fix", gnss_gate_, false);
+        break;
+      case InnovationGate::Verdict::reset:
+        // A run of rejections is a true jump: the position restarts at the fix (σ = 10 m).
+        ins_.reset_position(pending_fix_->second, l_b, dt_back, 10.0);
+        t_gnss_used_ = pending_fix_->first;
+        pending_quality_ |= kQualityGnssRejected | kQualityGnssReset;
+        tell("GNSS fix", gnss_gate_, true);
+        break;
+      case InnovationGate::Verdict::skipped:
+        break;
     }
     pending_fix_.reset();
   }
   if (pending_heading_) {
+    const double dt_back = std::max(0.0, t - pending_heading_->t);
     const double nis =
-        ins_.update_heading(pending_heading_->heading, std::max(0.0, t - pending_heading_->t));
-    if (!std::isnan(nis)) {
-      nis_heading_ = nis;
-      if (auto m = heading_monitor_.add(t, nis_heading_)) report(t, *m);
+        ins_.update_heading(pending_heading_->heading, dt_back, heading_gate_.threshold());
+    switch (heading_gate_.judge(nis)) {
+      case InnovationGate::Verdict::accepted:
+        nis_heading_ = nis;
+        if (auto m = heading_monitor_.add(t, nis_heading_)) report(t, *m);
+        break;
+      case InnovationGate::Verdict::rejected:
+        pending_quality_ |= kQualityHeadingRejected;
+        tell("heading", heading_gate_, false);
+        break;
+      case InnovationGate::Verdict::reset:
+        // A run of rejections: the gyrocompass is believed (the update applied ungated).
+        ins_.update_heading(pending_heading_->heading, dt_back);
+        pending_quality_ |= kQualityHeadingRejected;
+        tell("heading", heading_gate_, true);
+        break;
+      case InnovationGate::Verdict::skipped:
+        break;
     }
     pending_heading_.reset();
   }
@@ -312,6 +359,7 @@ void AidedPipeline::apply_aiding(double t) {
                            (current_weight_ < 10.0 || (z - predicted.head<2>()).norm() <= 2.0);
     if (!plausible) {
       // Told at the first and at each power of ten, with the reading.
+      pending_quality_ |= kQualitySampleDropped;
       const long n = ++dropped_logs_;
       if (n == 1 || n == 10 || n == 100 || n == 1000 || n % 10000 == 0)
         report(t, fmt::format("speed log reading ({:.3g}, {:.3g}) m/s implausible (predicted "
@@ -322,7 +370,7 @@ void AidedPipeline::apply_aiding(double t) {
   }
   if (pending_log_) {
     const Vec3& l_b = vessel_.speed_log.lever_arm_b;
-    const bool gnss = last_fix_ && t - last_fix_->first <= opt_.gnss_outage;
+    const bool gnss = t_gnss_used_ && t - *t_gnss_used_ <= opt_.gnss_outage;
     if (gnss) {
       // The current: the GNSS-aided velocity less the log's, in NED (the log's vertical taken as
       // the INS's: no vertical current); a running mean, then exponential over current_time.
@@ -349,22 +397,39 @@ void AidedPipeline::note_failures(double t) {
   health_.record("load filter update", t, load - seen_load_failures_);
   seen_ins_failures_ = ins;
   seen_load_failures_ = load;
-  pending_flags_ |= kFlagFactorisation;
+  pending_quality_ |= kQualityNumerical;
 }
 
 bool AidedPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   const bool produced = step_imu(epoch, out);
   note_failures(epoch.t);
   if (produced) {
-    out.flags = pending_flags_;
-    pending_flags_ = 0;
+    out.quality = pending_quality_;
+    pending_quality_ = 0;
   }
   return produced;
 }
 
 bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
   const size_t n = wls_.imu_count();
-  const uint32_t mask = select_imus(epoch);
+  const uint32_t available = select_imus(epoch);
+  // Sensor axes → body axes; the IMUs that do not fit the others left out (fault detection).
+  std::array<Vec3, kMaxImus> f_b, omega_b_imu;
+  for (size_t k = 0; k < n; ++k) {
+    if (!(available & (1u << k))) continue;
+    f_b[k] = R_bs_[k] * epoch.imu[k].f_s;
+    omega_b_imu[k] = R_bs_[k] * epoch.imu[k].omega_s;
+  }
+  const double dt_fault = std::isnan(t_fault_) ? 0.0 : epoch.t - t_fault_;
+  t_fault_ = epoch.t;
+  const ImuFaultDetector::Result fault =
+      fault_detector_.update(epoch.t, dt_fault, f_b, omega_b_imu, available);
+  for (const std::string& m : fault.messages)
+    report(epoch.t, m);
+  for (size_t k = 0; k < n; ++k)
+    if (!(fault.use & (1u << k))) pending_quality_ |= quality_imu_excluded(static_cast<int>(k));
+  if (fault.sample_dropped) pending_quality_ |= kQualitySampleDropped;
+  const uint32_t mask = fault.use;
   if (!wls_.usable(mask)) {
     if (!unusable_reported_) {
       report(epoch.t, fmt::format("fewer than three usable IMUs (mask {:#x}): no estimate", mask));
@@ -374,14 +439,12 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
   }
   unusable_reported_ = false;
 
-  // Sensor axes → body axes; the mean gyro of the IMUs in use.
-  std::array<Vec3, kMaxImus> f_b;
+  // The mean gyro of the IMUs in use.
   Vec3 omega_m = Vec3::Zero();
   int used = 0;
   for (size_t k = 0; k < n; ++k) {
     if (!(mask & (1u << k))) continue;
-    f_b[k] = R_bs_[k] * epoch.imu[k].f_s;
-    omega_m += R_bs_[k] * epoch.imu[k].omega_s;
+    omega_m += omega_b_imu[k];
     ++used;
   }
   omega_m /= static_cast<double>(used);
@@ -400,6 +463,7 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
     const Vec3 v_n =
         (last_fix_->second - init_fix_->second) / (last_fix_->first - init_fix_->first);
     ins_.initialize(epoch.t, R_nb, v_n, last_fix_->second - R_nb * vessel_.gnss.lever_arm_b);
+    t_gnss_used_ = last_fix_->first;  // the fixes it started from
     pending_fix_.reset();
     pending_heading_.reset();
     t_ins_ = epoch.t;
@@ -530,7 +594,7 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     c_sigma[j] = col("ice_sigma_" + d);
     c_slow[j] = col("ice_sigma_slow_" + d);
   }
-  const int c_flags = col("flags");
+  const int c_quality = col("quality");
   const int c_t = col("t"), c_n = col("n"), c_roll = col("roll"), c_u = col("u"), c_p = col("p"),
             c_ax = col("ax");
   auto vec3_at = [](const std::vector<double>& row, int c) {
@@ -616,8 +680,8 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     }
     if (node.fallback || loads[i].fallback) {
       if (loads[i].fallback) health_.record("load smoother", row[c_t]);
-      row[c_flags] =
-          static_cast<double>(static_cast<std::uint32_t>(row[c_flags]) | kFlagSmootherFallback);
+      row[c_quality] = static_cast<double>(static_cast<std::uint32_t>(row[c_quality]) |
+                                           kQualitySmootherFallback);
     }
     write(row);
   }

@@ -65,13 +65,13 @@ double AttitudeFilter::update_imu(double roll_m, double pitch_m, const Vec3& ome
   return ukf_.update_linear_from<8>(PHt, S, innovation);
 }
 
-double AttitudeFilter::update_heading(double heading) {
+double AttitudeFilter::update_heading(double heading, double gate) {
   using Vec1 = Eigen::Matrix<double, 1, 1>;
   const Vec1 z(heading);
   const Eigen::Matrix<double, 1, 1> R(opt_.sigma_heading * opt_.sigma_heading);
   Eigen::Matrix<double, 1, N> H = Eigen::Matrix<double, 1, N>::Zero();
   H(0, 2) = 1.0;  // linear: the unscented update is exact in closed form
-  return ukf_.update_linear<1>(H, Vec1(wrap_pi(z(0) - ukf_.x()(2))), R);
+  return ukf_.update_linear<1>(H, Vec1(wrap_pi(z(0) - ukf_.x()(2))), R, gate);
 }
 
 }  // namespace iceload

@@ -34,6 +34,8 @@ PaperPipeline::PaperPipeline(const VesselParams& vessel, const PipelineOptions& 
       bseries_(BSeries::standard()),
       accel_(lever_arms(vessel), options.max_condition),
       attitude_(options.attitude),
+      gnss_gate_(3, options.gates.p_gnss, options.gates.gnss_reset_after),
+      heading_gate_(1, options.gates.p_heading, options.gates.heading_reset_after),
       linear_(options.linear) {
   for (size_t k = 0; k < vessel_.imus.size(); ++k) {
     R_bs_[k] = R_nb_from_euler(vessel_.imus[k].installation);
@@ -48,7 +50,21 @@ void PaperPipeline::on_heading(const HeadingSample& sample) {
   if (!attitude_ready_) return;
   attitude_.predict(sample.t - t_attitude_);
   t_attitude_ = sample.t;
-  attitude_.update_heading(sample.heading);
+  const double nis = attitude_.update_heading(sample.heading, heading_gate_.threshold());
+  switch (heading_gate_.judge(nis)) {
+    case InnovationGate::Verdict::rejected:
+      pending_quality_ |= kQualityHeadingRejected;
+      tell_gate(sample.t, "heading", heading_gate_, false);
+      break;
+    case InnovationGate::Verdict::reset:
+      // A run of rejections: the gyrocompass is believed (the update applied ungated).
+      attitude_.update_heading(sample.heading);
+      pending_quality_ |= kQualityHeadingRejected;
+      tell_gate(sample.t, "heading", heading_gate_, true);
+      break;
+    default:
+      break;
+  }
   note_failures(sample.t);
 }
 
@@ -70,10 +86,27 @@ void PaperPipeline::on_gnss(const GnssFix& fix) {
   const Vec3& l_b = vessel_.gnss.lever_arm_b;
   if (linear_ready_) {
     advance_linear(fix.t);
-    linear_.update_position(p_ant_n, R_nb_last_, l_b);
-    if (options_.linear.use_gnss_velocity && last_fix_) {
-      const double dt = fix.t - last_fix_->first;
-      linear_.update_velocity((p_ant_n - last_fix_->second) / dt, dt, R_nb_last_, omega_last_, l_b);
+    const double nis = linear_.update_position(p_ant_n, R_nb_last_, l_b, gnss_gate_.threshold());
+    switch (gnss_gate_.judge(nis)) {
+      case InnovationGate::Verdict::rejected:
+        // The fix is not used, nor differenced with the next one.
+        pending_quality_ |= kQualityGnssRejected;
+        tell_gate(fix.t, "GNSS fix", gnss_gate_, false);
+        note_failures(fix.t);
+        return;
+      case InnovationGate::Verdict::reset:
+        // A run of rejections is a true jump: the linear filter restarts at the fix.
+        linear_.initialize(p_ant_n - R_nb_last_ * l_b, linear_.v_b());
+        t_linear_ = fix.t;
+        pending_quality_ |= kQualityGnssRejected | kQualityGnssReset;
+        tell_gate(fix.t, "GNSS fix", gnss_gate_, true);
+        break;
+      default:
+        if (options_.linear.use_gnss_velocity && last_fix_) {
+          const double dt = fix.t - last_fix_->first;
+          linear_.update_velocity((p_ant_n - last_fix_->second) / dt, dt, R_nb_last_, omega_last_,
+                                  l_b, gnss_gate_.threshold());
+        }
     }
   } else if (attitude_ready_ && last_fix_) {
     // Start from the fix and the differenced velocity of the last two fixes, eq. (25).
@@ -88,6 +121,17 @@ void PaperPipeline::on_gnss(const GnssFix& fix) {
   note_failures(fix.t);
 }
 
+void PaperPipeline::tell_gate(double t, const char* what, const InnovationGate& gate, bool reset) {
+  const long n = gate.rejected();
+  if (reset) {
+    report(t, fmt::format("{}: {} rejected in a row (NIS above {:.1f}): restarted at the sensor",
+                          what, n, gate.threshold()));
+  } else if (n == 1 || n == 10 || n == 100 || n == 1000 || n % 10000 == 0) {
+    report(t, fmt::format("{} rejected by the innovation gate (NIS above {:.1f}): {} so far", what,
+                          gate.threshold(), n));
+  }
+}
+
 void PaperPipeline::note_failures(double t) {
   const long attitude = attitude_.factorisation_failures(),
              linear = linear_.factorisation_failures();
@@ -96,15 +140,15 @@ void PaperPipeline::note_failures(double t) {
   health_.record("linear-motion UKF", t, linear - seen_linear_failures_);
   seen_attitude_failures_ = attitude;
   seen_linear_failures_ = linear;
-  pending_flags_ |= kFlagFactorisation;
+  pending_quality_ |= kQualityNumerical;
 }
 
 bool PaperPipeline::on_imu(const ImuEpoch& epoch, Estimate& out) {
   const bool produced = step_imu(epoch, out);
   note_failures(epoch.t);
   if (produced) {
-    out.flags = pending_flags_;
-    pending_flags_ = 0;
+    out.quality = pending_quality_;
+    pending_quality_ = 0;
   }
   return produced;
 }

@@ -1,5 +1,7 @@
 #include "iceload/estimator/pipeline.hpp"
 
+#include "iceload/estimator/ingestion.hpp"
+
 #include <fmt/format.h>
 
 #include <array>
@@ -51,13 +53,18 @@ std::vector<std::string> pipeline_names() {
 
 std::unique_ptr<Pipeline> make_pipeline(PipelineKind kind, const VesselParams& vessel,
                                         const PipelineOptions& options) {
+  // Every pipeline sees its samples through the ingestion guard (ingestion.hpp).
+  std::unique_ptr<Pipeline> inner;
   switch (kind) {
     case PipelineKind::paper:
-      return std::make_unique<PaperPipeline>(vessel, options);
+      inner = std::make_unique<PaperPipeline>(vessel, options);
+      break;
     case PipelineKind::aided:
-      return std::make_unique<AidedPipeline>(vessel, options);
+      inner = std::make_unique<AidedPipeline>(vessel, options);
+      break;
   }
-  throw std::logic_error("unknown PipelineKind");
+  if (!inner) throw std::logic_error("unknown PipelineKind");
+  return std::make_unique<IngestionGuard>(std::move(inner), vessel);
 }
 
 std::unique_ptr<Pipeline> make_pipeline(std::string_view name, const VesselParams& vessel,
@@ -107,6 +114,12 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   lin.read("q_velocity", l.q_velocity, 0.0, kBig);
   lin.read("q_accel_bias", l.q_accel_bias, 0.0, kBig);
   lin.finish();
+  TomlTable gates = root.table("gates");
+  gates.read("p_gnss", o.gates.p_gnss, 1e-15, 0.01);
+  gates.read("p_heading", o.gates.p_heading, 1e-15, 0.01);
+  gates.read("gnss_reset_after", o.gates.gnss_reset_after, 1, 1000000);
+  gates.read("heading_reset_after", o.gates.heading_reset_after, 1, 1000000);
+  gates.finish();
   TomlTable layout = root.table("layout");
   layout.read("max_condition", o.max_condition, 1.0, 1e12);
   layout.finish();
@@ -122,6 +135,14 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   aid.read("speed_log_sigma", g.speed_log_sigma, 1e-4, 10.0);
   aid.read("current_time", g.current_time, 1.0, 1e6);
   aid.read("gnss_outage", g.gnss_outage, 0.1, 1e6);
+  ImuFaultOptions& f = g.imu_faults;
+  aid.read("imu_fault_detection", f.enabled);
+  aid.read("imu_fault_p_false", f.p_false, 1e-15, 1e-2);
+  aid.read("imu_fault_window", f.window, 0.05, 1e4);
+  aid.read("imu_fault_offset_time", f.offset_time, 0.1, 1e6);
+  aid.read("imu_fault_persist", f.persist, 1, 1000000);
+  aid.read("imu_fault_stuck_epochs", f.stuck_epochs, 2, 1000000);
+  aid.read("imu_fault_return_time", f.return_time, 0.0, 1e6);
   AidedInsOptions& n = g.ins;
   aid.read("accel_noise", n.accel_noise, 1e-9, kBig);
   aid.read("gyro_noise", n.gyro_noise, 1e-12, kBig);

@@ -74,12 +74,14 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
       throw InputError(fmt::format("{}: file not found", p.string()));
     return CsvReader(p, cols, csv);
   };
+  CsvOptions values;
+  values.allow_nan = options_.nan_samples;
   s_ = std::unique_ptr<Streams>(new Streams{
       {},
-      open(run_dir / rundir::kGnssFile, rundir::gnss_columns()),
-      open(run_dir / rundir::kHeadingFile, rundir::heading_columns()),
-      open(run_dir / rundir::kWindFile, rundir::wind_columns()),
-      open(run_dir / rundir::kPropulsionFile, rundir::propulsion_columns()),
+      open(run_dir / rundir::kGnssFile, rundir::gnss_columns(), values),
+      open(run_dir / rundir::kHeadingFile, rundir::heading_columns(), values),
+      open(run_dir / rundir::kWindFile, rundir::wind_columns(), values),
+      open(run_dir / rundir::kPropulsionFile, rundir::propulsion_columns(), values),
       std::nullopt,
   });
   for (const ImuMount& m : vessel.imus) {
@@ -88,7 +90,8 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
     s_->imu.push_back(open(run_dir / m.file, rundir::imu_columns(), csv));
   }
   if (vessel.speed_log.present)
-    s_->speed_log.emplace(open(run_dir / vessel.speed_log.file, rundir::speed_log_columns()));
+    s_->speed_log.emplace(
+        open(run_dir / vessel.speed_log.file, rundir::speed_log_columns(), values));
   s_->imu_bytes =
       std::max<std::uintmax_t>(1, std::filesystem::file_size(run_dir / vessel.imus[0].file));
 }
@@ -232,6 +235,7 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   if (request.on_event) pipeline->set_event_sink(request.on_event);
   RunLogOptions log_options;
   log_options.imu_faults = pipeline->tolerates_imu_faults();
+  log_options.nan_samples = pipeline->tolerates_imu_faults();  // the ingestion guard's
   RunLog log(run_dir, vessel, log_options);
   EstimateSummary summary;
   summary.pipeline = std::string(pipeline->name());
@@ -338,7 +342,7 @@ void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<d
     row.push_back(e.current_n.x());
     row.push_back(e.current_n.y());
   }
-  row.push_back(static_cast<double>(e.flags));
+  row.push_back(static_cast<double>(e.quality));
 }
 
 }  // namespace iceload

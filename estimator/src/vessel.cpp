@@ -181,11 +181,35 @@ void read_speed_log(TomlTable& root, VesselParams& v) {
   v.speed_log = m;
 }
 
+// [limits] (optional): the plausibility limits; keys present override the defaults.
+void read_limits(TomlTable& root, VesselParams& v) {
+  TomlTable t = root.table("limits");
+  SensorLimits& l = v.limits;
+  t.read("accel_range", l.accel_range, 1e-3, 1e5);
+  t.read("angular_rate_max", l.angular_rate_max, 1e-3, 1e4);
+  t.read("rpm_max", l.rpm_max, 1e-3, 1e6);
+  t.read("pitch_ratio_max", l.pitch_ratio_max, 1e-3, 100.0);
+  t.read("rudder_max_deg", l.rudder_max_deg, 1e-3, 180.0);
+  t.read("wind_speed_max", l.wind_speed_max, 1e-3, 1e3);
+  t.read("altitude_max", l.altitude_max, 1e-3, 1e6);
+  t.read("water_speed_max", l.water_speed_max, 1e-3, 1e3);
+  t.read("heading_min_deg", l.heading_min_deg, -360.0, 360.0);
+  t.read("heading_max_deg", l.heading_max_deg, -360.0, 720.0);
+  if (l.heading_max_deg <= l.heading_min_deg)
+    t.fail("heading_max_deg", "must be above heading_min_deg");
+  t.read("gnss_timeout", l.gnss_timeout, 1e-3, 1e6);
+  t.read("heading_timeout", l.heading_timeout, 1e-3, 1e6);
+  t.read("wind_timeout", l.wind_timeout, 1e-3, 1e6);
+  t.read("propulsion_timeout", l.propulsion_timeout, 1e-3, 1e6);
+  t.finish();
+}
+
 void read_vessel(TomlTable& root, VesselParams& v) {
   read_vessel_model(root, v);
   root.require("imu");
   read_imu_layout(root, v);
   read_speed_log(root, v);
+  read_limits(root, v);
   root.finish();
 }
 
@@ -308,6 +332,19 @@ std::string vessel_to_toml(const VesselParams& v) {
   if (v.gnss.has_origin) {
     fmt::format_to(out, "origin = [{}, {}, {}]\n", v.gnss.origin_lat_deg, v.gnss.origin_lon_deg,
                    v.gnss.origin_alt);
+  }
+  {
+    const SensorLimits& l = v.limits;
+    fmt::format_to(out,
+                   "\n[limits]\naccel_range = {}\nangular_rate_max = {}\nrpm_max = {}\n"
+                   "pitch_ratio_max = {}\nrudder_max_deg = {}\nwind_speed_max = {}\n"
+                   "altitude_max = {}\nwater_speed_max = {}\nheading_min_deg = {}\n"
+                   "heading_max_deg = {}\ngnss_timeout = {}\nheading_timeout = {}\n"
+                   "wind_timeout = {}\npropulsion_timeout = {}\n",
+                   l.accel_range, l.angular_rate_max, l.rpm_max, l.pitch_ratio_max,
+                   l.rudder_max_deg, l.wind_speed_max, l.altitude_max, l.water_speed_max,
+                   l.heading_min_deg, l.heading_max_deg, l.gnss_timeout, l.heading_timeout,
+                   l.wind_timeout, l.propulsion_timeout);
   }
   if (v.speed_log.present) {
     const SpeedLogMount& m = v.speed_log;

@@ -101,7 +101,7 @@ std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool 
          {"nis_gnss", "nis_heading", "nis_load", "imus", "current_n", "current_e"})
       c.push_back(name);
   }
-  c.push_back("flags");  // numerical health, EstimateFlag bits (estimator/health.hpp); always last
+  c.push_back("quality");  // Quality bits (estimator/quality.hpp); always last
   return c;
 }
 

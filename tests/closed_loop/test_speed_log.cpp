@@ -102,7 +102,10 @@ TEST(SpeedLog, MeasuresTheCurrentAndBridgesAGnssOutage) {
   EstimateRequest request;
   request.pipeline = PipelineKind::aided;
   std::vector<std::string> events;
-  request.on_event = [&](double, const std::string& m) { events.push_back(m); };
+  request.on_event = [&](double t, const std::string& m) {
+    std::printf("event: %.2f %s\n", t, m.c_str());
+    events.push_back(m);
+  };
   estimate_run_directory(dir, with_log, request, dir / "with_log.csv");
   // Both glitches dropped and told (the first, then the count stays below 10).
   bool told = false;
@@ -120,7 +123,7 @@ TEST(SpeedLog, MeasuresTheCurrentAndBridgesAGnssOutage) {
   // error; the free INS at least 4 times worse (measured 7.9 times).
   EXPECT_LT(rms_with, 0.05);
   EXPECT_GT(rms_without, 4.0 * rms_with);
-  fs::remove_all(dir);
+  if (!std::getenv("ICELOAD_KEEP")) fs::remove_all(dir);
 }
 
 }  // namespace

@@ -458,7 +458,10 @@ TEST_F(ImuFaults, AidedDropsAndTakesBackPaperRefuses) {
     return std::any_of(events.begin(), events.end(),
                        [&](const std::string& e) { return e.find(needle) != std::string::npos; });
   };
-  EXPECT_TRUE(has("100.00 IMU 3 (sensors/imu3.csv) dropped: not a finite reading"));
+  // The ingestion guard drops the NaN samples (told once, counted); the pipeline drops the IMU.
+  EXPECT_TRUE(has("100.00 dropped a sample: IMU 3 (sensors/imu3.csv): not finite"));
+  EXPECT_TRUE(has("dropped 6000 samples: IMU 3 (sensors/imu3.csv)"));
+  EXPECT_TRUE(has("100.00 IMU 3 (sensors/imu3.csv) dropped: no sample"));
   EXPECT_TRUE(has("161.00 IMU 3 (sensors/imu3.csv) taken back"));
   EXPECT_TRUE(has("200.00 IMU 2 (sensors/imu2.csv) dropped: no sample"));
   EXPECT_TRUE(has("261.00 IMU 2 (sensors/imu2.csv) taken back"));
@@ -475,14 +478,21 @@ TEST_F(ImuFaults, AidedDropsAndTakesBackPaperRefuses) {
     (fault ? three : four) += 1;
   }
   EXPECT_EQ(three, 12200);
-  // The paper pipeline needs every IMU: the same log is refused, naming file and line.
-  try {
-    estimate_run_directory(dir_, vessel, "paper", PipelineOptions{}, dir_ / "paper.csv");
-    FAIL() << "paper pipeline accepted a log with faults";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("imu3.csv:"), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(dir_ / "paper.csv"));
+  // The fault detection sees no inconsistency (its messages; the quality summary names the
+  // dropped IMUs "excluded" too).
+  EXPECT_FALSE(std::any_of(events.begin(), events.end(), [](const std::string& e) {
+    return e.find("excluded: ") != std::string::npos && e.find("quality: ") == std::string::npos;
+  }));
+  // The paper pipeline needs every IMU: it skips the incomplete epochs, and the row after each
+  // run of them says so.
+  events.clear();
+  EstimateRequest paper;
+  paper.pipeline = PipelineKind::paper;
+  paper.on_event = request.on_event;
+  const EstimateSummary p = estimate_run_directory(dir_, vessel, paper, dir_ / "paper.csv");
+  EXPECT_EQ(p.stats.imu_epochs, 30000);
+  EXPECT_LE(p.stats.estimates, 30000 - 12000);
+  EXPECT_TRUE(has("quality: IMU epoch skipped: 2 rows")) << (events.empty() ? "" : events.back());
 }
 
 TEST_F(ImuFaults, SurgeLoadHoldsThroughTheFaults) {

@@ -2,6 +2,8 @@
 // bad input: a message naming the file, line or key, exit status 1, and no estimate.csv.
 #include <gtest/gtest.h>
 
+#include "iceload/estimator/quality.hpp"
+#include "iceload/rundir/table.hpp"
 #include "support/cli.hpp"
 #include "support/synthetic_run.hpp"
 
@@ -91,7 +93,30 @@ TEST_F(CliEstimate, NanInImuLog) {
   const size_t comma = s.find(',', at);
   s.replace(comma + 1, s.find(',', comma + 1) - comma - 1, "nan");
   test::write_file(p, s);
-  expect_refused({"imu2.csv:501", "column 'fx'", "nan"});
+  // Bad data in a well-formed file: the sample is dropped (the paper pipeline skips the epoch),
+  // the run goes on, says so and counts it; the skipped epoch's next row is flagged.
+  const test::CliResult r = test::run_cli("estimate " + dir_.string() + " --pipeline paper");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("dropped 1 sample: IMU 2 (sensors/imu2.csv)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("quality: IMU epoch skipped: 1 row"), std::string::npos) << r.output;
+  const rundir::Table e = rundir::read_table(dir_ / "estimate.csv", {"t", "quality"});
+  long skipped = 0;
+  for (double q : e.at("quality"))
+    skipped += (static_cast<std::uint32_t>(q) & kQualityImuEpochSkipped) ? 1 : 0;
+  EXPECT_EQ(skipped, 1);
+}
+
+TEST_F(CliEstimate, NanTimeInImuLog) {
+  // A NaN time is a malformed file: refused, naming file, line and column.
+  const fs::path p = dir_ / "sensors/imu2.csv";
+  std::string s = test::read_file(p);
+  size_t at = 0;
+  for (int i = 0; i < 500; ++i)
+    at = s.find('\n', at) + 1;
+  s.replace(at, s.find(',', at) - at, "nan");
+  test::write_file(p, s);
+  expect_refused({"imu2.csv:501", "column 't'"});
 }
 
 TEST_F(CliEstimate, NonIncreasingTime) {

@@ -134,15 +134,15 @@ Outcome estimate(const fs::path& dir, const EstimateRequest& base) {
   };
   const VesselParams vessel = parse_vessel_toml(dir / "vessel.toml");
   estimate_run_directory(dir, vessel, request, dir / "estimate.csv");
-  EXPECT_EQ(csv_header(dir / "estimate.csv").back(), "flags");  // always the last column
+  EXPECT_EQ(csv_header(dir / "estimate.csv").back(), "quality");  // always the last column
   CsvOptions csv;
   csv.allow_nan = true;  // the NIS columns before the first update
-  CsvReader r(dir / "estimate.csv", {"t", "ice_X", "flags"}, csv);
+  CsvReader r(dir / "estimate.csv", {"t", "ice_X", "quality"}, csv);
   while (r.next()) {
     ++o.rows;
     const auto flags = static_cast<std::uint32_t>(r.value(2));
-    if (flags & kFlagFactorisation) ++o.flagged;
-    if (flags & kFlagSmootherFallback) ++o.smoother_flagged;
+    if (flags & kQualityNumerical) ++o.flagged;
+    if (flags & kQualitySmootherFallback) ++o.smoother_flagged;
     o.finite = o.finite && std::isfinite(r.value(1));
   }
   return o;
@@ -224,9 +224,15 @@ TEST_F(HealthRun, PaperWithoutUncertaintyFlagsEveryRow) {
   const Outcome o = estimate(dir_, request);
   EXPECT_TRUE(o.finite);
   EXPECT_EQ(o.flagged, o.rows);
-  ASSERT_EQ(o.events.size(), 1u);
-  EXPECT_NE(o.events[0].find("attitude UKF: factorisation failed"), std::string::npos)
-      << o.events[0];
+  // One line for the failures; the frozen attitude also makes the GNSS fixes fail their gate
+  // (told, with the restarts), and the quality summary counts both.
+  EXPECT_EQ(std::count_if(o.events.begin(), o.events.end(),
+                          [](const std::string& e) {
+                            return e.find("attitude UKF: factorisation failed") !=
+                                   std::string::npos;
+                          }),
+            1);
+  EXPECT_TRUE(has(o, "quality: numerical fault (a factorisation failed): "));
 }
 
 }  // namespace

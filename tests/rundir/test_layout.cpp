@@ -43,18 +43,18 @@ TEST(Layout, EstimateColumnsFollowTheDofsAndTheUncertainty) {
   const std::array<bool, 6> xyn = {true, true, false, false, false, true};
   const std::vector<std::string> paper = estimate_columns(xyn, false);
   const size_t motion = estimate_motion_columns().size();
-  ASSERT_EQ(paper.size(), motion + 5 * 3 + 1);  // + flags
+  ASSERT_EQ(paper.size(), motion + 5 * 3 + 1);  // + quality
   EXPECT_EQ(paper[motion], "inertia_X");
   EXPECT_EQ(paper[motion + 2], "inertia_N");
   EXPECT_EQ(paper[paper.size() - 2], "ice_N");
-  EXPECT_EQ(paper.back(), "flags");  // numerical health, always last
+  EXPECT_EQ(paper.back(), "quality");  // numerical health, always last
   const std::vector<std::string> aided = estimate_columns(xyn, true);
   ASSERT_EQ(aided.size(), paper.size() + 3 + 3 + 4 + 2);
   EXPECT_EQ(aided[paper.size() - 1], "ice_sigma_X");
   EXPECT_EQ(aided[paper.size() + 2], "ice_sigma_slow_X");
   EXPECT_EQ(aided[aided.size() - 4], "imus");
   EXPECT_EQ(aided[aided.size() - 2], "current_e");
-  EXPECT_EQ(aided.back(), "flags");
+  EXPECT_EQ(aided.back(), "quality");
   EXPECT_EQ(load_column("ice_sigma", 3), "ice_sigma_K");
   EXPECT_TRUE(is_moment(3) && !is_moment(2));
 }

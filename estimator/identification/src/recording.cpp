@@ -1,7 +1,9 @@
 // The told-model aided pipeline over a run directory, its rows reduced to block means.
 #include <fmt/format.h>
 
+#include "iceload/estimator/aided_pipeline.hpp"
 #include "iceload/estimator/error.hpp"
+#include "iceload/estimator/ingestion.hpp"
 #include "iceload/estimator/run_log.hpp"
 #include "iceload/identification/identify.hpp"
 
@@ -9,17 +11,19 @@ namespace iceload::identification {
 
 namespace {
 
-// Passes every sample on to the aided pipeline and keeps the propulsion state it was given.
+// Passes every sample on to the aided pipeline and keeps the propulsion state it was given
+// (inside the ingestion guard: only the samples the guard let through).
 class Recorder final : public Pipeline {
  public:
   Recorder(const VesselParams& v, const PipelineOptions& o)
-      : inner_(make_pipeline(PipelineKind::aided, v, o)) {}
+      : inner_(std::make_unique<AidedPipeline>(v, o)) {}
   PipelineKind kind() const override { return inner_->kind(); }
   std::array<bool, 6> estimated_dofs() const override { return inner_->estimated_dofs(); }
   bool tolerates_imu_faults() const override { return inner_->tolerates_imu_faults(); }
   void on_gnss(const GnssFix& f) override { inner_->on_gnss(f); }
   void on_heading(const HeadingSample& s) override { inner_->on_heading(s); }
   void on_wind(const WindSample& s) override { inner_->on_wind(s); }
+  void on_speed_log(const SpeedLogSample& s) override { inner_->on_speed_log(s); }
   void on_propulsion(const PropulsionSample& s) override {
     state_ = s.state;
     inner_->on_propulsion(s);
@@ -50,9 +54,12 @@ struct Block {
 
 OpenWaterLog record_open_water_log(const std::filesystem::path& run_dir, const VesselParams& told,
                                    const PipelineOptions& options, double rate) {
-  Recorder recorder(told, options);
+  auto owned = std::make_unique<Recorder>(told, options);
+  const Recorder& recorder = *owned;
+  IngestionGuard guard(std::move(owned), told);
   RunLogOptions log_options;
-  log_options.imu_faults = recorder.tolerates_imu_faults();
+  log_options.imu_faults = guard.tolerates_imu_faults();
+  log_options.nan_samples = guard.tolerates_imu_faults();
   RunLog log(run_dir, told, log_options);
   OpenWaterLog out;
   out.source = run_dir.string();
@@ -72,7 +79,7 @@ OpenWaterLog record_open_water_log(const std::filesystem::path& run_dir, const V
     out.propulsion.push_back(b.state);
     b = Block{};
   };
-  log.play(recorder, [&](const Estimate& e) {
+  log.play(guard, [&](const Estimate& e) {
     const double t0 = std::floor(e.t * rate) / rate;
     if (b.n > 0 && t0 != b.t0) flush();
     if (b.n == 0) b.t0 = t0;

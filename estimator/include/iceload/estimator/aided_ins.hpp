@@ -94,10 +94,16 @@ class AidedIns {
   void flush_covariance();
 
   // GNSS antenna position (local NED) at lever arm l_b, `dt_back` seconds before now (≥ 0; the
-  // fix is compared with the nominal position extrapolated back). Returns the NIS (3 dof).
-  double update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back = 0.0);
-  // Gyrocompass heading (rad). Returns the NIS (1 dof).
-  double update_heading(double heading, double dt_back = 0.0);
+  // fix is compared with the nominal position extrapolated back). Returns the NIS (3 dof); above
+  // `gate` the update is not applied (the innovation gate).
+  double update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back = 0.0,
+                     double gate = std::numeric_limits<double>::infinity());
+  // A true jump (a run of gated fixes): the position's covariance set to σ² per axis,
+  // uncorrelated, then the fix applied ungated — the position restarts at the fixes.
+  void reset_position(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double sigma);
+  // Gyrocompass heading (rad). Returns the NIS (1 dof), gated alike.
+  double update_heading(double heading, double dt_back = 0.0,
+                        double gate = std::numeric_limits<double>::infinity());
   // A speed log at lever arm l_b: the water velocity along and across the hull,
   // z = [R̂ᵀ (v_n − c_n) + ω_b × l_b]_{x,y}, with the current c_n (NED, m/s) taken as known and
   // σ per axis. Returns the NIS (2 dof).
@@ -152,7 +158,8 @@ class AidedIns {
   void inject(const Eigen::Matrix<double, N, 1>& dx);
   template <int M>
   double update(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, N>& H,
-                const Eigen::Matrix<double, M, M>& R);
+                const Eigen::Matrix<double, M, M>& R,
+                double gate = std::numeric_limits<double>::infinity());
 };
 
 }  // namespace iceload

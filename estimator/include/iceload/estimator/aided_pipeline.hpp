@@ -128,7 +128,7 @@ class AidedPipeline final : public Pipeline {
 
   uint32_t select_imus(const ImuEpoch& epoch);
   bool step_imu(const ImuEpoch& epoch, Estimate& out);
-  // Counts the filters' new factorisation failures at t into health_ and the next row's flags.
+  // Counts the filters' new factorisation failures at t into health_ and the next row's quality.
   void note_failures(double t);
   void apply_aiding(double t);
   PlanarLoads planar_loads(const Vec3& a_b, const Vec3& alpha_b, const Vec3& v_b,
@@ -159,8 +159,12 @@ class AidedPipeline final : public Pipeline {
   std::optional<LocalNed> ned_;
 
   // IMU health: in use, and since when a dropped one has been valid again.
-  uint32_t mask_ = 0;
+  uint32_t mask_ = 0;  // IMUs with valid samples (select_imus)
   std::array<double, kMaxImus> valid_since_{};
+  ImuFaultDetector fault_detector_;          // IMUs that do not fit the others
+  InnovationGate gnss_gate_, heading_gate_;  // innovation gates (innovation_gate.hpp)
+  std::optional<double> t_gnss_used_;        // the last fix applied
+  double t_fault_ = std::nan("");
   bool unusable_reported_ = false;
 
   double t_ins_ = 0.0, t_load_ = 0.0;
@@ -184,9 +188,9 @@ class AidedPipeline final : public Pipeline {
   Vec4 slow_variance_ = Vec4::Zero();   // INS errors through the loads
   Vec4 model_variance_ = Vec4::Zero();  // the parameters through the loads
   double t_model_ = -1e300;             // when model_variance_ was last computed
-  // Numerical health: failures already counted, flags for the next row.
+  // Numerical health: failures already counted, quality bits for the next row.
   long seen_ins_failures_ = 0, seen_load_failures_ = 0;
-  std::uint32_t pending_flags_ = 0;
+  std::uint32_t pending_quality_ = 0;
   // History for the smoother.
   bool keep_history_ = false;
   std::deque<LoadJacobians> node_jacobians_;  // by INS node

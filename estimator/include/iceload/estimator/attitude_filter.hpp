@@ -42,7 +42,8 @@ class AttitudeFilter {
   // Eqs. (16)–(17) roll/pitch, ω_m and α^m at one IMU epoch. Returns NIS (8 dof).
   double update_imu(double roll_m, double pitch_m, const Vec3& omega_m, const Vec3& alpha_m);
   // Gyrocompass heading (rad). Returns NIS (1 dof).
-  double update_heading(double heading);
+  // Returns the NIS; above `gate` the update is not applied.
+  double update_heading(double heading, double gate = std::numeric_limits<double>::infinity());
 
   Vec3 euler() const { return ukf_.x().head<3>(); }  // ψ unwrapped (continuous)
   Vec3 omega() const { return ukf_.x().segment<3>(3); }

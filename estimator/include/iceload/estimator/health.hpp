@@ -6,7 +6,7 @@
 //     left by the last step that completed); a later step starts again from there;
 //   - the smoothers use gain zero for the node that failed (the row keeps its filtered value);
 //   - the estimate row of the epoch (or, for a failure between IMU epochs, the next row) is
-//     flagged in the `flags` column (bits below);
+//     flagged in the `quality` column (kQualityNumerical, kQualitySmootherFallback: quality.hpp);
 //   - the failures are counted per kind and reported once per kind at the end of a run, with
 //     the count and the times of the first and the last (no flood on stderr).
 #pragma once
@@ -16,17 +16,9 @@
 #include <string_view>
 #include <vector>
 
-namespace iceload {
+#include "iceload/estimator/quality.hpp"
 
-// Bits of the `flags` column of estimate.csv; 0 = healthy. Later issues add bits.
-enum EstimateFlag : std::uint32_t {
-  // A filter factorisation failed at this epoch (or since the last row): that step was skipped
-  // and the filter kept its last good covariance.
-  kFlagFactorisation = 1u << 0,
-  // Smoothed estimates: a factorisation of the RTS pass failed for this row's node; the row
-  // keeps the causal (filtered) correction there.
-  kFlagSmootherFallback = 1u << 1,
-};
+namespace iceload {
 
 // Failures counted by kind (a filter and a factorisation), for one line per kind.
 class HealthLog {

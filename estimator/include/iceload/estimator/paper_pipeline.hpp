@@ -40,8 +40,10 @@ class PaperPipeline final : public Pipeline {
  private:
   void advance_linear(double t);
   bool step_imu(const ImuEpoch& epoch, Estimate& out);
-  // Counts the filters' new factorisation failures at t into health_ and the next row's flags.
+  // Counts the filters' new factorisation failures at t into health_ and the next row's quality.
   void note_failures(double t);
+  // Tells a gated update: the first, each power of ten, and every reset.
+  void tell_gate(double t, const char* what, const InnovationGate& gate, bool reset);
 
   VesselParams vessel_;
   PipelineOptions options_;
@@ -49,6 +51,7 @@ class PaperPipeline final : public Pipeline {
   VirtualAccelerometer accel_;
   std::array<Mat3, kMaxImus> R_bs_;  // sensor → body, from the installation angles
   AttitudeFilter attitude_;
+  InnovationGate gnss_gate_, heading_gate_;  // innovation gates (innovation_gate.hpp)
   LinearMotionFilter linear_;
   std::optional<LocalNed> ned_;
 
@@ -62,9 +65,9 @@ class PaperPipeline final : public Pipeline {
   Mat3 R_nb_last_ = Mat3::Identity();
   Vec3 a_m_last_ = Vec3::Zero();
   Vec3 omega_last_ = Vec3::Zero();
-  // Numerical health: failures already counted, flags for the next row.
+  // Numerical health: failures already counted, quality bits for the next row.
   long seen_attitude_failures_ = 0, seen_linear_failures_ = 0;
-  std::uint32_t pending_flags_ = 0;
+  std::uint32_t pending_quality_ = 0;
 };
 
 }  // namespace iceload

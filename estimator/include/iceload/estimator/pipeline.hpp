@@ -16,6 +16,8 @@
 #include "iceload/estimator/aided_ins.hpp"
 #include "iceload/estimator/attitude_filter.hpp"
 #include "iceload/estimator/health.hpp"
+#include "iceload/estimator/imu_fault_detector.hpp"
+#include "iceload/estimator/innovation_gate.hpp"
 #include "iceload/estimator/linear_motion_filter.hpp"
 #include "iceload/estimator/samples.hpp"
 #include "iceload/estimator/vessel.hpp"
@@ -69,11 +71,11 @@ class Pipeline {
 
   // Events worth telling the user (an IMU dropped or taken back, an inconsistent filter).
   using EventSink = std::function<void(double t, const std::string& message)>;
-  void set_event_sink(EventSink sink) { sink_ = std::move(sink); }
+  virtual void set_event_sink(EventSink sink) { sink_ = std::move(sink); }
   // Failed factorisations so far, by kind (health.hpp); report_health() sends one event per
   // kind (at its first time, with the count) — called once at the end of a run.
-  const HealthLog& health() const { return health_; }
-  void report_health() const;
+  virtual const HealthLog& health() const { return health_; }
+  virtual void report_health() const;
 
  protected:
   void report(double t, const std::string& message) const {
@@ -102,6 +104,8 @@ struct AidedOptions {
   double speed_log_sigma = 0.05;  // m/s
   double current_time = 300.0;    // s
   double gnss_outage = 3.0;       // s
+  // IMU fault detection and exclusion (imu_fault_detector.hpp).
+  ImuFaultOptions imu_faults;
 };
 
 // Tuning of every pipeline, with documented defaults (README, "Estimator options").
@@ -109,6 +113,7 @@ struct PipelineOptions {
   AttitudeFilterOptions attitude;
   LinearMotionFilterOptions linear;
   AidedOptions aided;
+  GateOptions gates;             // innovation gates of both pipelines ([gates])
   double max_condition = 1.0e3;  // refuse IMU layouts whose G(l_c) is worse conditioned
 };
 

@@ -20,6 +20,9 @@ struct RunLogOptions {
   // epoch is then every IMU row within the tolerance of the earliest pending one, the others
   // marked not valid. Otherwise any of these is an InputError naming file and line.
   bool imu_faults = false;
+  // Let the value columns of the other streams read NaN too (the ingestion guard drops those
+  // samples, counted and flagged); the time column must be finite all the same.
+  bool nan_samples = false;
 };
 
 struct RunLogStats {

@@ -98,7 +98,7 @@ struct Estimate {
   double nis_load = std::numeric_limits<double>::quiet_NaN();     // load residual (1 dof per DoF)
   int imus_used = 0;                                              // IMUs in this epoch's solution
   Vec2 current_n = Vec2::Zero();  // the water's velocity over ground, north and east, m/s (aided)
-  std::uint32_t flags = 0;        // numerical health, EstimateFlag bits (health.hpp); 0 = healthy
+  std::uint32_t quality = 0;      // Quality bits (quality.hpp); 0 = a healthy row
 };
 
 }  // namespace iceload

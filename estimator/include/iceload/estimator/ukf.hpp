@@ -133,9 +133,10 @@ class Ukf {
   template <int NZ>
   double update_linear(const Eigen::Matrix<double, NZ, NX>& H,
                        const Eigen::Matrix<double, NZ, 1>& innovation,
-                       const Eigen::Matrix<double, NZ, NZ>& R) {
+                       const Eigen::Matrix<double, NZ, NZ>& R,
+                       double gate = std::numeric_limits<double>::infinity()) {
     const Eigen::Matrix<double, NX, NZ> PHt = P_.lazyProduct(H.transpose());
-    return update_linear_from<NZ>(PHt, H.lazyProduct(PHt) + R, innovation);
+    return update_linear_from<NZ>(PHt, H.lazyProduct(PHt) + R, innovation, gate);
   }
 
   // The same update from P Hᵀ and S = H P Hᵀ + R (for callers that exploit the structure of H).
@@ -143,10 +144,12 @@ class Ukf {
   template <int NZ>
   double update_linear_from(const Eigen::Matrix<double, NX, NZ>& PHt,
                             const Eigen::Matrix<double, NZ, NZ>& S,
-                            const Eigen::Matrix<double, NZ, 1>& innovation) {
+                            const Eigen::Matrix<double, NZ, 1>& innovation,
+                            double gate = std::numeric_limits<double>::infinity()) {
     const Eigen::LLT<Eigen::Matrix<double, NZ, NZ>> llt(S);
     if (!succeeded(llt)) return std::numeric_limits<double>::quiet_NaN();
     const Eigen::Matrix<double, NZ, 1> u = llt.matrixL().solve(innovation);
+    if (!(u.squaredNorm() <= gate)) return u.squaredNorm();  // gated: not applied
     const Eigen::Matrix<double, NX, NZ> W =
         llt.matrixU().template solve<Eigen::OnTheRight>(PHt);  // PHt L⁻ᵀ
     x_ += W * u;
@@ -156,10 +159,12 @@ class Ukf {
   }
 
   // Measurement update with `h(const State&) -> Vec<NZ>`; `residual(a, b)` gives a − b (wrap
-  // angles there). Returns the normalised innovation squared (NIS).
+  // angles there). Returns the normalised innovation squared (NIS); a NIS above `gate` (the
+  // innovation gate) is returned without the update being applied.
   template <int NZ, typename H, typename Residual>
   double update(H&& h, const Eigen::Matrix<double, NZ, 1>& z,
-                const Eigen::Matrix<double, NZ, NZ>& R, Residual&& residual) {
+                const Eigen::Matrix<double, NZ, NZ>& R, Residual&& residual,
+                double gate = std::numeric_limits<double>::infinity()) {
     using VecZ = Eigen::Matrix<double, NZ, 1>;
     if (!sigma_points(X_)) return std::numeric_limits<double>::quiet_NaN();
     Eigen::Matrix<double, NZ, kSigma> Z;
@@ -184,11 +189,13 @@ class Ukf {
     const Eigen::LLT<Eigen::Matrix<double, NZ, NZ>> S_llt(S);
     if (!succeeded(S_llt)) return std::numeric_limits<double>::quiet_NaN();
     const VecZ nu = residual(z, z_hat);
+    const double nis = nu.dot(S_llt.solve(nu));
+    if (!(nis <= gate)) return nis;
     const Eigen::Matrix<double, NX, NZ> K = S_llt.solve(Pxz.transpose()).transpose();
     x_ += K * nu;
     P_ -= K * S * K.transpose();
     symmetrize();
-    return nu.dot(S_llt.solve(nu));
+    return nis;
   }
 
  private:

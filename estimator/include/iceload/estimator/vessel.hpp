@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "iceload/estimator/geometry.hpp"
+#include "iceload/estimator/limits.hpp"
 
 namespace iceload {
 
@@ -141,6 +142,7 @@ struct VesselParams {
   ModelUncertainty model_uncertainty;
   GnssMount gnss;
   SpeedLogMount speed_log;
+  SensorLimits limits;  // [limits]: plausibility of the readings (limits.hpp)
   std::vector<ImuMount> imus;
 };
 

@@ -74,7 +74,7 @@ inline constexpr std::array<const char*, 6> kTruthLoadComponents = {
 
 // estimate.csv: t, the motion with the truth's names, the measured tilt and accelerations, then
 // inertia_*, prop_*, hydro_*, wind_*, ice_* for the estimated DoFs and, with `uncertainty`,
-// ice_sigma_* and nis_gnss, nis_heading, nis_load, imus; last, always, `flags` (numerical health).
+// ice_sigma_* and nis_gnss, nis_heading, nis_load, imus; last, always, `quality` (a bit field).
 std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool uncertainty);
 inline constexpr std::array<const char*, 5> kEstimateLoadComponents = {"inertia", "prop", "hydro",
                                                                        "wind", "ice"};
