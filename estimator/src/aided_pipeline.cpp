@@ -94,17 +94,17 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
       model_(vessel.model_uncertainty.present ? vessel.model_uncertainty
                                               : told_model_prior(vessel)),
       wls_(lever_arms(vessel), accel_sigmas(vessel, options.aided), options.max_condition),
-      fault_detector_(lever_arms(vessel), accel_sigmas(vessel, options.aided),
-                      options.aided.sigma_gyro, options.aided.imu_faults),
-      gnss_gate_(3, options.gates.p_gnss, options.gates.gnss_reset_after),
-      heading_gate_(1, options.gates.p_heading, options.gates.heading_reset_after),
       body_(rigid_body_model(vessel)),
       dofs_{true, true, false, vessel.seakeeping.present, false, true},
       ins_(options.aided.ins, vessel.env.gravity, latitude_of(vessel)),
       load_(options.aided.load_bandwidth, dofs_),
       alpha_bias_(options.aided.alpha_bias_walk),
       gnss_monitor_("GNSS", 3.0, options.aided.nis_window),
-      heading_monitor_("heading", 1.0, options.aided.nis_window) {
+      heading_monitor_("heading", 1.0, options.aided.nis_window),
+      fault_detector_(lever_arms(vessel), accel_sigmas(vessel, options.aided),
+                      options.aided.sigma_gyro, options.aided.imu_faults),
+      gnss_gate_(3, options.gates.p_gnss, options.gates.gnss_reset_after),
+      heading_gate_(1, options.gates.p_heading, options.gates.heading_reset_after) {
   for (size_t k = 0; k < vessel_.imus.size(); ++k) {
     R_bs_[k] = R_nb_from_euler(vessel_.imus[k].installation);
   }

@@ -161,10 +161,6 @@ class AidedPipeline final : public Pipeline {
   // IMU health: in use, and since when a dropped one has been valid again.
   uint32_t mask_ = 0;  // IMUs with valid samples (select_imus)
   std::array<double, kMaxImus> valid_since_{};
-  ImuFaultDetector fault_detector_;          // IMUs that do not fit the others
-  InnovationGate gnss_gate_, heading_gate_;  // innovation gates (innovation_gate.hpp)
-  std::optional<double> t_gnss_used_;        // the last fix applied
-  double t_fault_ = std::nan("");
   bool unusable_reported_ = false;
 
   double t_ins_ = 0.0, t_load_ = 0.0;
@@ -182,6 +178,10 @@ class AidedPipeline final : public Pipeline {
   AlphaBiasFilter alpha_bias_;
   double nis_gnss_ = std::nan(""), nis_heading_ = std::nan("");
   NisMonitor gnss_monitor_, heading_monitor_;
+  ImuFaultDetector fault_detector_;          // IMUs that do not fit the others
+  InnovationGate gnss_gate_, heading_gate_;  // innovation gates (innovation_gate.hpp)
+  std::optional<double> t_gnss_used_;        // the last fix applied
+  double t_fault_ = std::nan("");
   // Uncertainty from the INS, refreshed at each covariance node.
   long jacobian_node_ = -1;
   LoadJacobians jacobians_;
