@@ -145,8 +145,13 @@ std::vector<std::string> csv_header(const std::filesystem::path& file) {
 CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,
                      const std::string& comment)
     : file_(file), n_columns_(columns.size()) {
+  // each line of the comment a `#` line
   std::string head;
-  if (!comment.empty()) head += "# " + comment + "\n";
+  for (size_t from = 0; from < comment.size();) {
+    const size_t end = std::min(comment.find('\n', from), comment.size());
+    head += "# " + comment.substr(from, end - from) + "\n";
+    from = end + 1;
+  }
   head += fmt::format("{}\n", fmt::join(columns, ","));
   std::fputs(head.c_str(), file_.stream());
 }

@@ -79,6 +79,20 @@ TEST(Tables, OptionalColumnsAreReadWhenPresentAndTimeComesFirst) {
   EXPECT_EQ(t.find("missing"), nullptr);
 }
 
+TEST(Tables, EachLineOfTheCommentIsACommentLine) {
+  const test::TempDir dir("tables_comment");
+  const fs::path file = dir.path() / "x.csv";
+  {
+    CsvWriter w(file, {"t", "a"}, "iceload simulate, seed 1\nfault injected: x");
+    w.row(std::vector<double>{0, 1});
+    w.commit();
+  }
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "# iceload simulate, seed 1\n# fault injected: x\nt,a\n0,1\n");
+  EXPECT_EQ(rundir::read_table(file, {"a"}).at("a")[0], 1.0);
+}
+
 TEST(Tables, MissingColumnsNameTheFileAndTheColumn) {
   const test::TempDir dir("tables_missing");
   const fs::path file = dir.path() / "gnss.csv";

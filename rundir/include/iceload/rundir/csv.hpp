@@ -61,7 +61,7 @@ std::vector<std::string> csv_header(const std::filesystem::path& file);
 class CsvWriter {
  public:
   // Writes to `file`.tmp; commit() renames it to `file`. Destroying an uncommitted writer
-  // removes the temporary.
+  // removes the temporary. Each line of `comment` becomes a `#` line before the header.
   CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,
             const std::string& comment = "");
   CsvWriter(const CsvWriter&) = delete;
