@@ -106,14 +106,26 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
   std::filesystem::create_directories(dir / rundir::kSensorsDir);
   std::filesystem::create_directories(dir / rundir::kTruthDir);
   const std::string comment = fmt::format("iceload simulate, seed {}", o.run.seed);
+  // The injected faults, each noted in the file it changes (the scenario's [faults] syntax).
+  const std::vector<FaultNote> faults = describe_faults(o.sensors.faults);
+  auto noted = [&](FaultLog log, int imu_index) {
+    std::string c = comment;
+    for (const FaultNote& f : faults) {
+      if (f.log == log && f.imu == imu_index) c += "\nfault injected: " + f.text;
+    }
+    return c;
+  };
 
   std::vector<std::unique_ptr<CsvWriter>> imu;
-  for (const ImuMount& m : o.vessel.imus) {
+  for (size_t i = 0; i < o.vessel.imus.size(); ++i) {
+    const ImuMount& m = o.vessel.imus[i];
     std::filesystem::create_directories((dir / m.file).parent_path());
-    imu.push_back(std::make_unique<CsvWriter>(dir / m.file, rundir::imu_columns(), comment));
+    imu.push_back(std::make_unique<CsvWriter>(dir / m.file, rundir::imu_columns(),
+                                              noted(FaultLog::imu, static_cast<int>(i))));
   }
-  CsvWriter gnss(dir / rundir::kGnssFile, rundir::gnss_columns(), comment);
-  CsvWriter heading(dir / rundir::kHeadingFile, rundir::heading_columns(), comment);
+  CsvWriter gnss(dir / rundir::kGnssFile, rundir::gnss_columns(), noted(FaultLog::gnss, -1));
+  CsvWriter heading(dir / rundir::kHeadingFile, rundir::heading_columns(),
+                    noted(FaultLog::heading, -1));
   CsvWriter wind(dir / rundir::kWindFile, rundir::wind_columns(), comment);
   std::vector<std::string> prop_columns = rundir::propulsion_columns();
   const bool shafts_logged = o.truth.model == TruthModel::independent;
@@ -121,7 +133,7 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
     for (const std::string& c : rundir::propulsion_shaft_columns())
       prop_columns.push_back(c);
   }
-  CsvWriter prop(dir / rundir::kPropulsionFile, prop_columns, comment);
+  CsvWriter prop(dir / rundir::kPropulsionFile, prop_columns, noted(FaultLog::propulsion, -1));
   std::optional<CsvWriter> speed_log;  // only when the ship has one
   if (o.sensors.speed_log) {
     speed_log.emplace(dir / rundir::kSpeedLogFile, rundir::speed_log_columns(), comment);

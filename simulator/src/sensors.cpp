@@ -1,12 +1,25 @@
 #include "iceload/simulator/sensors.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "iceload/estimator/error.hpp"
 
 namespace iceload::sim {
 
 namespace {
 constexpr double kMicroG = 9.80665e-6;  // m/s²
 constexpr double kDegPerHour = kDegToRad / 3600.0;
+constexpr double kFaultSlack = 1e-9;  // s, a scenario's decimal times against n / rate
+constexpr std::array<const char*, 3> kAxisNames = {"x", "y", "z"};
+
+// `t = …, duration = …` of a window (no duration: for ever).
+std::string window_text(const FaultWindow& w) {
+  std::string s = fmt::format("t = {}", w.t);
+  if (w.duration != kForever) s += fmt::format(", duration = {}", w.duration);
+  return s;
+}
 
 double wrap_deg360(double deg) {
   double h = std::fmod(deg, 360.0);
@@ -15,6 +28,53 @@ double wrap_deg360(double deg) {
   return h;
 }
 }  // namespace
+
+bool FaultWindow::covers(double time) const {
+  return time >= t - kFaultSlack && time < t + duration - kFaultSlack;
+}
+
+// One note per fault, in the scenario's own syntax, with the log it changes.
+std::vector<FaultNote> describe_faults(const SensorFaults& f) {
+  std::vector<FaultNote> notes;
+  auto note = [&](FaultLog log, int imu, const std::string& kind, const std::string& keys) {
+    notes.push_back({log, imu, fmt::format("[[faults.{}]] {}", kind, keys)});
+  };
+  for (const GnssOffsetFault& j : f.gnss_jump) {
+    note(FaultLog::gnss, -1, "gnss_jump",
+         fmt::format("{}, north = {}, east = {}", window_text(j.when), j.north, j.east));
+  }
+  for (const FaultWindow& w : f.gnss_outage)
+    note(FaultLog::gnss, -1, "gnss_outage", window_text(w));
+  for (const GnssOffsetFault& s : f.gnss_spike) {
+    note(FaultLog::gnss, -1, "gnss_spike",
+         fmt::format("t = {}, north = {}, east = {}", s.when.t, s.north, s.east));
+  }
+  auto axis_notes = [&](const std::vector<ImuAxisFault>& list, const std::string& kind,
+                        bool has_value) {
+    for (const ImuAxisFault& a : list) {
+      std::string keys = fmt::format("imu = {}, {}, axis = \"{}\"", a.imu + 1, window_text(a.when),
+                                     kAxisNames.at(static_cast<size_t>(a.axis)));
+      if (has_value) keys += fmt::format(", value = {}", a.value);
+      note(FaultLog::imu, a.imu, kind, keys);
+    }
+  };
+  axis_notes(f.imu_bias_step, "imu_bias_step", true);
+  axis_notes(f.imu_scale_step, "imu_scale_step", true);
+  for (const ImuFault& s : f.imu_stuck) {
+    note(FaultLog::imu, s.imu, "imu_stuck",
+         fmt::format("imu = {}, {}", s.imu + 1, window_text(s.when)));
+  }
+  axis_notes(f.imu_axis_dead, "imu_axis_dead", false);
+  for (const ImuFault& s : f.imu_saturation) {
+    note(FaultLog::imu, s.imu, "imu_saturation",
+         fmt::format("imu = {}, {}, range = {}", s.imu + 1, window_text(s.when), s.range));
+  }
+  for (const FaultWindow& w : f.heading_dropout)
+    note(FaultLog::heading, -1, "heading_dropout", window_text(w));
+  for (const FaultWindow& w : f.propulsion_stale)
+    note(FaultLog::propulsion, -1, "propulsion_stale", window_text(w));
+  return notes;
+}
 
 ImuGrade ImuGrade::mems() {
   ImuGrade g;
@@ -132,6 +192,27 @@ SensorSuite::SensorSuite(const SensorParams& params, const VesselParams& vessel,
   if (params.speed_log && !params.noise_free) {
     state_.speed_log_scale = params.speed_log_scale_sigma * state_.speed_log_rng.normal();
   }
+  // faults: every IMU named must exist (the scenario parser says which key; this is the check
+  // for options built in code)
+  const SensorFaults& f = params.faults;
+  auto check_imu = [&](int imu) {
+    if (imu < 0 || static_cast<size_t>(imu) >= model_.mounting.size()) {
+      throw InputError(fmt::format("faults: IMU {} of {}", imu + 1, model_.mounting.size()));
+    }
+  };
+  for (const auto* list : {&f.imu_bias_step, &f.imu_scale_step, &f.imu_axis_dead}) {
+    for (const ImuAxisFault& a : *list) {
+      check_imu(a.imu);
+      if (a.axis < 0 || a.axis > 2) throw InputError("faults: axis must be 0, 1 or 2");
+    }
+  }
+  for (const auto* list : {&f.imu_stuck, &f.imu_saturation}) {
+    for (const ImuFault& a : *list)
+      check_imu(a.imu);
+  }
+  state_.spike_done.assign(f.gnss_spike.size(), 0);
+  state_.stuck_held.assign(f.imu_stuck.size(), 0);
+  state_.stuck_reading.resize(f.imu_stuck.size());
   const ImuGrade grade = params.noise_free ? ImuGrade::ideal() : params.imu;
   for (size_t i = 0; i < model_.mounting.size(); ++i) {
     state_.imu_error.emplace_back(grade, params.imu_rate, stream_seed(seed, 100 + i));
@@ -166,11 +247,42 @@ void SensorSuite::sample_imus(long n, const SensorInputs& in, Samples& out) {
   for (size_t i = 0; i < m.R_bs.size(); ++i) {
     Vec3 f = st.sum_f[i] / st.imu_count, om = st.sum_w[i] / st.imu_count;
     if (!m.p.noise_free) st.imu_error[i].apply(f, om);
+    imu_faults(i, in.t, f, om);
     out.imu.push_back({f.x(), f.y(), f.z(), om.x(), om.y(), om.z()});
     st.sum_f[i].setZero();
     st.sum_w[i].setZero();
   }
   st.imu_count = 0;
+}
+
+// The faults of IMU `imu` at time t on its reading, in this order: scale steps, bias steps, dead
+// axes, saturation, then a stuck IMU repeats what it wrote at the start of its window.
+void SensorSuite::imu_faults(size_t imu, double t, Vec3& f, Vec3& omega) {
+  const SensorFaults& faults = model_.p.faults;
+  const int i = static_cast<int>(imu);
+  for (const ImuAxisFault& a : faults.imu_scale_step) {
+    if (a.imu == i && a.when.covers(t)) f[a.axis] *= 1.0 + a.value;
+  }
+  for (const ImuAxisFault& a : faults.imu_bias_step) {
+    if (a.imu == i && a.when.covers(t)) f[a.axis] += a.value;
+  }
+  for (const ImuAxisFault& a : faults.imu_axis_dead) {
+    if (a.imu == i && a.when.covers(t)) f[a.axis] = 0.0;
+  }
+  for (const ImuFault& s : faults.imu_saturation) {
+    if (s.imu == i && s.when.covers(t)) f = f.cwiseMax(-s.range).cwiseMin(s.range);
+  }
+  for (size_t k = 0; k < faults.imu_stuck.size(); ++k) {
+    const ImuFault& s = faults.imu_stuck[k];
+    if (s.imu != i || !s.when.covers(t)) continue;
+    std::array<double, 6>& held = state_.stuck_reading[k];
+    if (!state_.stuck_held[k]) {
+      held = {f.x(), f.y(), f.z(), omega.x(), omega.y(), omega.z()};
+      state_.stuck_held[k] = 1;
+    }
+    f = Vec3(held[0], held[1], held[2]);
+    omega = Vec3(held[3], held[4], held[5]);
+  }
 }
 
 // GNSS, heading, anemometer, propulsion feedback and the speed log at the sample time.
@@ -189,6 +301,21 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
                 sp.gnss_sigma_horizontal * st.gnss_rng.normal(),
                 sp.gnss_sigma_vertical * st.gnss_rng.normal());
     }
+    // faults: jumps in their window, a spike on the first fix at or after its t (spent even
+    // when an outage drops that fix), no row in an outage
+    const SensorFaults& faults = sp.faults;
+    for (const GnssOffsetFault& j : faults.gnss_jump) {
+      if (j.when.covers(in.t)) p += Vec3(j.north, j.east, 0.0);
+    }
+    for (size_t k = 0; k < faults.gnss_spike.size(); ++k) {
+      const GnssOffsetFault& spike = faults.gnss_spike[k];
+      if (st.spike_done[k] || !spike.when.covers(in.t)) continue;
+      p += Vec3(spike.north, spike.east, 0.0);
+      st.spike_done[k] = 1;
+    }
+    for (const FaultWindow& w : faults.gnss_outage) {
+      if (w.covers(in.t)) out.gnss_due = false;
+    }
     double lat, lon, h;
     geo_.to_geodetic(p, lat, lon, h);
     out.gnss = {lat, lon, h};
@@ -198,6 +325,10 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
     out.heading_due = true;
     const double noise = nf ? 0.0 : sp.heading_sigma * st.heading_rng.normal();
     out.heading = wrap_deg360((s.euler.z() + noise) * kRadToDeg);
+    // fault: no row in a dropout
+    for (const FaultWindow& w : sp.faults.heading_dropout) {
+      if (w.covers(in.t)) out.heading_due = false;
+    }
   }
   // wind: the anemometer's relative wind, speed and the angle it comes from, clockwise from bow
   if (n % m.every.wind == 0) {
@@ -231,6 +362,19 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
         out.shaft[i] = Q;
         out.shaft[2 + i] = 2.0 * kPi * act.rpm[i] / 60.0 * Q;
       }
+    }
+    // fault: a stale log repeats its last reading before the window (the first one in it when
+    // there is none), with new time stamps
+    bool stale = false;
+    for (const FaultWindow& w : sp.faults.propulsion_stale)
+      stale = stale || w.covers(in.t);
+    if (stale && st.have_propulsion) {
+      out.propulsion = st.last_propulsion;
+      out.shaft = st.last_shaft;
+    } else {
+      st.last_propulsion = out.propulsion;
+      st.last_shaft = out.shaft;
+      st.have_propulsion = true;
     }
   }
   // speed log: the transducer's water velocity along and across, (1 + s) v + w

@@ -110,11 +110,13 @@ void World::step() {
       through_water_b(w.hull, w.metocean.current_n(), w.opt.sensors.speed_log_lever_arm_b);
   const PropulsionControlState& pc = w.propulsion.state();
   const std::array<double, 2> torque{pc.shafts[0].torque_nm, pc.shafts[1].torque_nm};
+  const double t_sample = static_cast<double>(w.k + 1) / w.opt.run.physics_rate;  // as time()
   w.out = Samples{};
-  w.sensors.sample(w.k + 1,
-                   {w.hull, w.accel.a_b, w.accel.alpha_b, w.propulsion.actuators(),
-                    air_anemometer_b, water_speed_log_b, pc.has_shafts ? &torque : nullptr},
-                   w.out);
+  w.sensors.sample(
+      w.k + 1,
+      {w.hull, w.accel.a_b, w.accel.alpha_b, w.propulsion.actuators(), air_anemometer_b,
+       water_speed_log_b, pc.has_shafts ? &torque : nullptr, t_sample},
+      w.out);
   // truth: what only the simulation knows, over the same intervals
   w.truth.record(w.k + 1, w.hull, w.accel.a_b, w.accel.alpha_b, w.loads, w.out);
   ++w.k;

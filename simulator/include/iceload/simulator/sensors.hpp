@@ -13,8 +13,13 @@
 // Speed log (optional): the velocity of its transducer through the water in body axes,
 //   v_w_b = v_b + ω_b × r_log − R_nbᵀ c_n,  read as  (1 + s) v_w_b + w  (along and across),
 // with s one scale-factor error per run and w white noise per sample and axis.
+//
+// Faults (scenario [faults], docs/scenarios.md): injected into what the sensors write, after the
+// error models, so every random stream is drawn as without them and the truth is untouched.
 #pragma once
 
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +53,58 @@ struct ImuGrade {
   static ImuGrade ideal();
 };
 
+inline constexpr double kForever = std::numeric_limits<double>::infinity();
+
+// When a fault acts: from t for duration, t ≤ time < t + duration (1 ns of slack on both ends, so
+// that decimal times in a scenario meet the sample times n / rate).
+struct FaultWindow {
+  double t = 0.0;              // s
+  double duration = kForever;  // s
+  bool covers(double time) const;
+};
+
+// gnss_jump: the offset on every fix in the window; gnss_spike: on the first fix at or after t.
+struct GnssOffsetFault {
+  FaultWindow when;
+  double north = 0.0, east = 0.0;  // m
+};
+
+// imu_bias_step (value in m/s²), imu_scale_step (value relative: (1 + value) f), imu_axis_dead
+// (reads 0): one accelerometer axis of one IMU.
+struct ImuAxisFault {
+  int imu = 0;   // 0-based
+  int axis = 0;  // 0, 1, 2: the IMU's own x, y, z
+  FaultWindow when;
+  double value = 0.0;
+};
+
+// imu_stuck (the reading at t repeated, all six channels) and imu_saturation (the accelerometer
+// clipped at ±range per axis).
+struct ImuFault {
+  int imu = 0;  // 0-based
+  FaultWindow when;
+  double range = 0.0;  // m/s², saturation only
+};
+
+struct SensorFaults {
+  std::vector<GnssOffsetFault> gnss_jump, gnss_spike;
+  std::vector<FaultWindow> gnss_outage;  // no GNSS rows
+  std::vector<ImuAxisFault> imu_bias_step, imu_scale_step, imu_axis_dead;
+  std::vector<ImuFault> imu_stuck, imu_saturation;
+  std::vector<FaultWindow> heading_dropout;   // no heading rows
+  std::vector<FaultWindow> propulsion_stale;  // the last propulsion row repeated, new time stamps
+};
+
+// The log a fault changes, for the note in that file: gnss.csv, heading.csv, propulsion.csv or the
+// IMU's own file.
+enum class FaultLog { gnss, heading, propulsion, imu };
+struct FaultNote {
+  FaultLog log = FaultLog::gnss;
+  int imu = -1;      // 0-based, FaultLog::imu only
+  std::string text;  // in the scenario's syntax: `[[faults.gnss_jump]] t = 200, duration = 10, …`
+};
+std::vector<FaultNote> describe_faults(const SensorFaults& faults);
+
 struct SensorParams {
   ImuGrade imu = ImuGrade::mems();
   double imu_rate = 100.0;                // Hz (must divide the physics rate)
@@ -75,6 +132,7 @@ struct SensorParams {
   double speed_log_scale_sigma = 0.005;               // 1σ scale-factor error, drawn once per run
   Vec3 speed_log_lever_arm_b = Vec3(20.0, 0.0, 8.5);  // m, flush in the flat bottom, forward
   bool noise_free = false;  // exact readings (misalignment is kept: it is mounting)
+  SensorFaults faults;      // injected into the written readings (none by default)
 };
 
 // One IMU's error state (seeded, deterministic).
@@ -111,6 +169,7 @@ struct SensorInputs {
   const Vec3& air_at_anemometer_b;   // air velocity relative to the anemometer, body axes
   const Vec3& water_at_speed_log_b;  // the speed log's velocity through the water, body axes
   const std::array<double, 2>* shaft_torque = nullptr;  // N m, port, stbd (null: not logged)
+  double t = 0.0;  // s, the sample time (state n: n / physics rate), for the faults
 };
 
 // Every sensor of the ship: the IMUs (eqs. (4)-(5): the specific force at each lever arm, interval
@@ -145,9 +204,17 @@ class SensorSuite {
     Rng gnss_rng{0}, heading_rng{0}, anemometer_rng{0}, propulsion_rng{0}, torque_rng{0};
     Rng speed_log_rng{0};
     double speed_log_scale = 0.0;  // s of (1 + s) v, drawn once
+    // faults: the spikes done, the readings held by stuck IMUs and by a stale propulsion log
+    std::vector<char> spike_done;
+    std::vector<char> stuck_held;
+    std::vector<std::array<double, 6>> stuck_reading;
+    bool have_propulsion = false;
+    std::array<double, 6> last_propulsion{};
+    std::array<double, 4> last_shaft{};
   };
   void sample_imus(long n, const SensorInputs& in, Samples& out);
   void sample_others(long n, const SensorInputs& in, Samples& out);
+  void imu_faults(size_t imu, double t, Vec3& f, Vec3& omega);
   static Model make_model(const SensorParams& params, const VesselParams& vessel,
                           const SensorRatios& every, uint64_t seed);
   const Model model_;
