@@ -215,6 +215,111 @@ void read_sensors(TomlTable& t, SensorParams& s, double physics_rate) {
   t.finish();
 }
 
+// [faults]: arrays of tables, one per fault kind (docs/scenarios.md). Times in s from 0; a
+// duration, where a kind takes one, > 0 (absent: for ever, or required where a kind needs one).
+constexpr double kMaxTime = 1.0e6;  // s, as [run] duration
+
+FaultWindow read_window(TomlTable& t, bool duration_required, bool t_required = true) {
+  FaultWindow w;
+  if (t_required) t.require("t");
+  t.read("t", w.t, 0.0, kMaxTime);
+  if (duration_required) t.require("duration");
+  if (t.has("duration")) {
+    t.read("duration", w.duration, 0.0, kMaxTime);
+    if (!(w.duration > 0.0)) t.fail("duration", "must be > 0 s");
+  }
+  return w;
+}
+
+// `imu`: 1-based in the file, 0-based in the options.
+int read_imu(TomlTable& t, int imus) {
+  t.require("imu");
+  int imu = 0;
+  t.read("imu", imu, 1, 1000000);
+  if (imu > imus) t.fail("imu", fmt::format("IMU {} of {} (1 to {})", imu, imus, imus));
+  return imu - 1;
+}
+
+int read_axis(TomlTable& t) {
+  t.require("axis");
+  std::string axis;
+  t.read("axis", axis);
+  if (axis == "x") return 0;
+  if (axis == "y") return 1;
+  if (axis == "z") return 2;
+  t.fail("axis", fmt::format("unknown axis '{}' (x, y, z: the IMU's own axes)", axis));
+}
+
+void read_faults(TomlTable& t, SensorFaults& f, int imus) {
+  constexpr double kMaxOffset = 1.0e7;  // m
+  // GNSS: offsets in the window (jump) or on one fix (spike), and outages
+  auto offset = [&](TomlTable& c, GnssOffsetFault& g) {
+    c.read("north", g.north, -kMaxOffset, kMaxOffset);
+    c.read("east", g.east, -kMaxOffset, kMaxOffset);
+    c.finish();
+  };
+  for (TomlTable& c : t.array_of_tables("gnss_jump")) {
+    GnssOffsetFault g;
+    g.when = read_window(c, false);
+    offset(c, g);
+    f.gnss_jump.push_back(g);
+  }
+  for (TomlTable& c : t.array_of_tables("gnss_spike")) {
+    GnssOffsetFault g;
+    c.require("t");
+    c.read("t", g.when.t, 0.0, kMaxTime);
+    offset(c, g);
+    f.gnss_spike.push_back(g);
+  }
+  // windows without rows or with the last reading repeated
+  auto windows = [&](std::string_view kind, std::vector<FaultWindow>& list) {
+    for (TomlTable& c : t.array_of_tables(kind)) {
+      list.push_back(read_window(c, true));
+      c.finish();
+    }
+  };
+  windows("gnss_outage", f.gnss_outage);
+  windows("heading_dropout", f.heading_dropout);
+  windows("propulsion_stale", f.propulsion_stale);
+  // IMU: one accelerometer axis stepped in bias or scale, or dead
+  auto axis_faults = [&](std::string_view kind, std::vector<ImuAxisFault>& list, double limit) {
+    for (TomlTable& c : t.array_of_tables(kind)) {
+      ImuAxisFault a;
+      a.imu = read_imu(c, imus);
+      a.when = read_window(c, false);
+      a.axis = read_axis(c);
+      if (limit > 0.0) {
+        c.require("value");
+        c.read("value", a.value, -limit, limit);
+      }
+      c.finish();
+      list.push_back(a);
+    }
+  };
+  axis_faults("imu_bias_step", f.imu_bias_step, 1000.0);  // m/s²
+  axis_faults("imu_scale_step", f.imu_scale_step, 1.0);   // relative
+  axis_faults("imu_axis_dead", f.imu_axis_dead, 0.0);     // no value
+  // IMU: stuck (a window) or saturated (from t, 0 by default)
+  for (TomlTable& c : t.array_of_tables("imu_stuck")) {
+    ImuFault s;
+    s.imu = read_imu(c, imus);
+    s.when = read_window(c, true);
+    c.finish();
+    f.imu_stuck.push_back(s);
+  }
+  for (TomlTable& c : t.array_of_tables("imu_saturation")) {
+    ImuFault s;
+    s.imu = read_imu(c, imus);
+    s.when = read_window(c, false, false);
+    c.require("range");
+    c.read("range", s.range, 0.0, 1.0e4);
+    if (!(s.range > 0.0)) c.fail("range", "must be > 0 m/s²");
+    c.finish();
+    f.imu_saturation.push_back(s);
+  }
+  t.finish();
+}
+
 void read_hull(TomlTable& t, HullParams& h) {
   t.read("freeboard", h.freeboard, 0.5, 30.0);
   read_deg(t, "stem_angle", h.stem_angle, 10.0, 80.0);
@@ -312,6 +417,8 @@ void read_scenario_tables(TomlTable& root, SimOptions& o) {
   read_ice(ice, o.ice);
   TomlTable sensors = root.table("sensors");
   read_sensors(sensors, o.sensors, o.run.physics_rate);
+  TomlTable faults = root.table("faults");
+  read_faults(faults, o.sensors.faults, static_cast<int>(o.vessel.imus.size()));
   TomlTable hull = root.table("hull");
   read_hull(hull, o.hull);
   TomlTable truth = root.table("truth");
