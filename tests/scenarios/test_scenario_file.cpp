@@ -148,6 +148,48 @@ TEST(ScenarioFile, ErrorsNameLineAndKey) {
   EXPECT_NE(e.find("case.toml:3"), std::string::npos) << e;  // TOML syntax: table defined twice
 }
 
+TEST(ScenarioFile, FaultsNameTheScenariosOwnImus) {
+  // [faults] imu counts the scenario's [[vessel.imu]] layout: three here, so IMU 4 is refused.
+  auto with_imu = [&](int k) {
+    std::string text = kThreeImus;
+    return text + "[[faults.imu_stuck]]\nimu = " + std::to_string(k) + "\nt = 1\nduration = 2\n";
+  };
+  EXPECT_EQ(parse_scenario_text(with_imu(3), "case.toml").sim.sensors.faults.imu_stuck.at(0).imu,
+            2);
+  const std::string e = error_of(with_imu(4));
+  EXPECT_NE(e.find("key 'faults.imu_stuck[1].imu': IMU 4 of 3"), std::string::npos) << e;
+}
+
+TEST(ScenarioFile, TheFaultsLibraryScenarioIsOdenMizShortWithItsFaults) {
+  const std::filesystem::path dir = std::filesystem::path(ICELOAD_SOURCE_DIR) / "scenarios/library";
+  const Scenario clean = parse_scenario(dir / "oden_miz_short.toml");
+  const Scenario faulty = parse_scenario(dir / "oden_miz_short_faults.toml");
+  EXPECT_EQ(faulty.name, "oden_miz_short_faults");
+  // the same run: duration, seed, schedule, ice, wind, sensors, scoring
+  EXPECT_EQ(faulty.sim.run.duration, clean.sim.run.duration);
+  EXPECT_EQ(faulty.sim.run.seed, clean.sim.run.seed);
+  EXPECT_EQ(faulty.sim.autopilot.speed.size(), clean.sim.autopilot.speed.size());
+  EXPECT_EQ(faulty.sim.ice.concentration, clean.sim.ice.concentration);
+  EXPECT_EQ(faulty.sim.wind.mean_speed, clean.sim.wind.mean_speed);
+  EXPECT_EQ(faulty.sim.sensors.origin_lat, clean.sim.sensors.origin_lat);
+  EXPECT_EQ(faulty.score.skip, clean.score.skip);
+  EXPECT_TRUE(clean.sim.sensors.faults.gnss_jump.empty());
+  // and its three faults, inside the run
+  const sim::SensorFaults& f = faulty.sim.sensors.faults;
+  ASSERT_EQ(f.gnss_jump.size(), 1u);
+  EXPECT_EQ(f.gnss_jump[0].when.t, 200.0);
+  EXPECT_EQ(f.gnss_jump[0].when.duration, 10.0);
+  EXPECT_EQ(f.gnss_jump[0].north, 50.0);
+  ASSERT_EQ(f.gnss_outage.size(), 1u);
+  EXPECT_EQ(f.gnss_outage[0].duration, 60.0);
+  EXPECT_LE(f.gnss_outage[0].t + f.gnss_outage[0].duration, faulty.sim.run.duration);
+  ASSERT_EQ(f.imu_bias_step.size(), 1u);
+  EXPECT_EQ(f.imu_bias_step[0].imu, 1);  // IMU 2
+  EXPECT_EQ(f.imu_bias_step[0].axis, 0);
+  EXPECT_EQ(f.imu_bias_step[0].value, 0.5);
+  EXPECT_LT(f.imu_bias_step[0].when.t, faulty.sim.run.duration);
+}
+
 TEST(ScenarioFile, EveryLibraryScenarioParses) {
   const std::filesystem::path dir = std::filesystem::path(ICELOAD_SOURCE_DIR) / "scenarios/library";
   int n = 0;
