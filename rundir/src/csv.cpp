@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 
@@ -9,6 +10,9 @@
 
 namespace iceload {
 namespace {
+
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+constexpr std::string_view kCommaOnly = " — iceload reads comma-separated files";
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
@@ -39,12 +43,96 @@ bool parse_double(std::string_view s, double& out) {
   return ec == std::errc() && ptr == s.data() + s.size();
 }
 
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// A spreadsheet's quirk in one (trimmed) field, as the end of a message; empty when none.
+std::string quirk_of(std::string_view field) {
+  if (field.find(';') != std::string_view::npos)
+    return fmt::format("the separator is ';'{}", kCommaOnly);
+  if (field.find('\t') != std::string_view::npos)
+    return fmt::format("the separator is a tab{}", kCommaOnly);
+  if (field.find('"') != std::string_view::npos) {
+    return fmt::format("quoted field '{}' — iceload reads fields without quotes",
+                       field.substr(0, 40));
+  }
+  if (field.find('\r') != std::string_view::npos)
+    return "the lines end in CR alone — iceload reads LF or CRLF line endings";
+  return {};
+}
+
+// The first quirk among the fields of `line`; empty when none.
+std::string quirk_in_line(std::string_view line) {
+  std::string quirk;
+  split(line, [&](int, std::string_view f) {
+    if (quirk.empty()) quirk = quirk_of(f);
+  });
+  return quirk;
+}
+
+// Whether decimal commas explain a row of more fields than the header: every field a number and
+// enough disjoint pairs of an integer part and a field of digits ('1,5') to merge into the
+// header's count (greedily from the left, which finds the most pairs).
+bool decimal_commas(std::string_view line, int header_fields) {
+  std::vector<std::string_view> f;
+  bool numbers = true;
+  split(line, [&](int, std::string_view s) {
+    double x;
+    numbers = numbers && parse_double(s, x);
+    f.push_back(s);
+  });
+  const int n = static_cast<int>(f.size());
+  if (!numbers || n <= header_fields) return false;
+  int pairs = 0;
+  for (size_t i = 0; i + 1 < f.size(); ++i) {
+    const std::string_view whole = f[i].substr(f[i].front() == '-' ? 1 : 0);
+    if (all_digits(whole) && all_digits(f[i + 1])) {
+      ++pairs;
+      ++i;  // the pair's second field is taken
+    }
+  }
+  return pairs >= n - header_fields;
+}
+
+// Skips the comments and blank lines before the header and splits it (`line`: its number).
+// A UTF-8 byte-order mark is dropped; InputError for no header or a quirk in it.
+std::vector<std::string> read_header(std::istream& in, const std::string& name, std::string& buf,
+                                     int& line) {
+  while (std::getline(in, buf)) {
+    ++line;
+    if (line == 1 && buf.starts_with(kUtf8Bom)) buf.erase(0, kUtf8Bom.size());
+    if (line == 1 && (buf.starts_with("\xFF\xFE") || buf.starts_with("\xFE\xFF"))) {
+      throw InputError(fmt::format("{}:1: the text is UTF-16 — iceload reads UTF-8", name));
+    }
+    const std::string_view s = trim(buf);
+    if (s.empty() || s.front() == '#') continue;
+    std::vector<std::string> header;
+    split(s, [&](int, std::string_view f) { header.emplace_back(f); });
+    for (const std::string& f : header) {
+      if (const std::string quirk = quirk_of(f); !quirk.empty())
+        throw InputError(fmt::format("{}:{}: {}", name, line, quirk));
+    }
+    return header;
+  }
+  throw InputError(fmt::format("{}: no header line", name));
+}
+
+std::unique_ptr<std::istream> open_file(const std::filesystem::path& file) {
+  auto in = std::make_unique<std::ifstream>(file, std::ios::binary);
+  if (!*in) throw InputError(fmt::format("{}: cannot open file", file.string()));
+  return in;
+}
+
 }  // namespace
 
 CsvReader::CsvReader(const std::filesystem::path& file, std::vector<std::string> columns,
                      CsvOptions options)
-    : path_(file), in_(file, std::ios::binary), options_(options), names_(std::move(columns)) {
-  if (!in_) throw InputError(fmt::format("{}: cannot open file", path_.string()));
+    : CsvReader(open_file(file), file, std::move(columns), options) {}
+
+CsvReader::CsvReader(std::unique_ptr<std::istream> in, std::filesystem::path name,
+                     std::vector<std::string> columns, CsvOptions options)
+    : path_(std::move(name)), in_(std::move(in)), options_(options), names_(std::move(columns)) {
   if (options_.check_time) {
     auto it = std::find(names_.begin(), names_.end(), "t");
     if (it == names_.end()) {
@@ -53,16 +141,8 @@ CsvReader::CsvReader(const std::filesystem::path& file, std::vector<std::string>
     }
     time_index_ = static_cast<size_t>(it - names_.begin());
   }
-  // Skip comments and blank lines up to the header.
-  while (std::getline(in_, line_)) {
-    ++line_no_;
-    const std::string_view s = trim(line_);
-    if (s.empty() || s.front() == '#') continue;
-    break;
-  }
-  if (!in_ && line_.empty()) throw InputError(fmt::format("{}: no header line", path_.string()));
-  std::vector<std::string> header;
-  header_fields_ = split(line_, [&](int, std::string_view f) { header.emplace_back(f); });
+  const std::vector<std::string> header = read_header(*in_, path_.string(), line_, line_no_);
+  header_fields_ = static_cast<int>(header.size());
   field_of_.assign(names_.size(), -1);
   for (size_t c = 0; c < names_.size(); ++c) {
     for (size_t f = 0; f < header.size(); ++f) {
@@ -77,7 +157,7 @@ CsvReader::CsvReader(const std::filesystem::path& file, std::vector<std::string>
 }
 
 bool CsvReader::next() {
-  while (std::getline(in_, line_)) {
+  while (std::getline(*in_, line_)) {
     ++line_no_;
     const std::string_view s = trim(line_);
     if (s.empty() || s.front() == '#') continue;
@@ -88,6 +168,8 @@ bool CsvReader::next() {
         if (field_of_[c] != f) continue;
         double x;
         if (!parse_double(text, x)) {
+          if (const std::string quirk = quirk_of(text); !quirk.empty())
+            throw InputError(fmt::format("{}:{}: {}", path_.string(), line_no_, quirk));
           throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path_.string(),
                                        line_no_, names_[c], text));
         }
@@ -100,7 +182,16 @@ bool CsvReader::next() {
       }
     });
     if (n != header_fields_ || found != static_cast<int>(field_of_.size())) {
-      // Name the first requested column the row does not reach (or the first one, for a long row).
+      // A spreadsheet's quirk first, then the first requested column the row does not reach (or
+      // the first one, for a long row).
+      if (const std::string quirk = quirk_in_line(s); !quirk.empty())
+        throw InputError(fmt::format("{}:{}: {}", path_.string(), line_no_, quirk));
+      if (decimal_commas(s, header_fields_)) {
+        throw InputError(fmt::format(
+            "{}:{}: {} fields, the header has {}, as decimal commas make (1,5 for 1.5) — iceload "
+            "reads a decimal point and commas between fields only",
+            path_.string(), line_no_, n, header_fields_));
+      }
       std::string column = names_.empty() ? std::string() : names_.front();
       for (size_t c = 0; c < field_of_.size(); ++c) {
         if (field_of_[c] >= n) {
@@ -129,17 +220,13 @@ bool CsvReader::next() {
 }
 
 std::vector<std::string> csv_header(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open file", file.string()));
-  std::string line;
-  while (std::getline(in, line)) {
-    const std::string_view s = trim(line);
-    if (s.empty() || s.front() == '#') continue;
-    std::vector<std::string> names;
-    split(s, [&](int, std::string_view f) { names.emplace_back(f); });
-    return names;
-  }
-  throw InputError(fmt::format("{}: no header line", file.string()));
+  return csv_header(*open_file(file), file);
+}
+
+std::vector<std::string> csv_header(std::istream& in, const std::filesystem::path& name) {
+  std::string buf;
+  int line = 0;
+  return read_header(in, name.string(), buf, line);
 }
 
 CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,

@@ -1,5 +1,8 @@
 // The run directory's CSV format: `#` comment lines, one header line of names, then numbers.
-// Columns are found by name; `t` (when required) must be strictly increasing. Reading streams one
+// Columns are found by name; `t` (when required) must be strictly increasing. What spreadsheets
+// write is read as the plain file where it is harmless (a UTF-8 byte-order mark, CRLF line
+// endings) and refused naming the quirk where it is not (a `;` or tab separator, quoted fields, a
+// decimal comma, UTF-16, CR-only line endings). Reading streams one
 // row at a time so memory stays flat in log length; writing goes to a temporary file that is
 // renamed into place on commit() (rundir/atomic.hpp), so a failed run leaves no half-written
 // output. In namespace iceload (not iceload::rundir): every module reads and writes through it.
@@ -8,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <istream>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +32,10 @@ class CsvReader {
   // the file and the missing column.
   CsvReader(const std::filesystem::path& file, std::vector<std::string> columns,
             CsvOptions options = {});
+  // The same from a stream already open (e.g. a std::istringstream), `name` standing for the file
+  // in messages.
+  CsvReader(std::unique_ptr<std::istream> in, std::filesystem::path name,
+            std::vector<std::string> columns, CsvOptions options = {});
 
   // Reads the next data row into values(); false at end of file. Throws InputError naming
   // file, line and column on a malformed number, NaN, a short row or non-increasing time.
@@ -36,13 +45,13 @@ class CsvReader {
   double time() const { return values_[time_index_]; }
   int line() const { return line_no_; }
   // Bytes consumed so far (for progress reporting).
-  double bytes_read() { return static_cast<double>(in_.tellg()); }
+  double bytes_read() { return static_cast<double>(in_->tellg()); }
   const std::filesystem::path& path() const { return path_; }
   const std::vector<std::string>& columns() const { return names_; }
 
  private:
   std::filesystem::path path_;
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   CsvOptions options_;
   std::vector<std::string> names_;
   std::vector<int> field_of_;  // field index of each requested column
@@ -55,8 +64,10 @@ class CsvReader {
   std::string line_;
 };
 
-// The column names of a CSV file's header (InputError when the file cannot be read).
+// The column names of a CSV file's header (InputError when the file cannot be read, has no
+// header or a spreadsheet's quirk in it), and the same from a stream named `name` in messages.
 std::vector<std::string> csv_header(const std::filesystem::path& file);
+std::vector<std::string> csv_header(std::istream& in, const std::filesystem::path& name);
 
 class CsvWriter {
  public:
