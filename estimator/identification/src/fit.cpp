@@ -432,7 +432,10 @@ Identification identify(const std::vector<OpenWaterLog>& logs, const VesselParam
   std::map<long, std::vector<const Sample*>> bins;
   for (const Sample& s : samples)
     bins[std::lround(s.u / 0.5)].push_back(&s);
-  for (const auto& [bin, members] : bins) {
+  for (const auto& entry : bins) {
+    // named, not a structured binding: clang 14 cannot capture one in the lambda below
+    const auto bin = entry.first;
+    const auto& members = entry.second;
     const double secs = static_cast<double>(members.size()) / o.sample_rate;
     if (secs < 20.0) continue;
     SurgeBalance b;
