@@ -71,13 +71,22 @@ void Pipeline::report_health() const {
     report(health_.entries()[i].t_first, lines[i]);
 }
 
-PipelineOptions parse_pipeline_options(const std::filesystem::path& file) {
-  const toml::table doc = parse_toml_file(file.string());
-  TomlTable root(doc, file.string(), "");
+namespace {
+PipelineOptions read_options_document(const toml::table& doc, const std::string& source_name) {
+  TomlTable root(doc, source_name, "");
   PipelineOptions o;
   read_pipeline_options(root, o);
   root.finish();
   return o;
+}
+}  // namespace
+
+PipelineOptions parse_pipeline_options(const std::filesystem::path& file) {
+  return read_options_document(parse_toml_file(file.string()), file.string());
+}
+
+PipelineOptions parse_pipeline_options_text(std::string_view text, const std::string& source_name) {
+  return read_options_document(parse_toml_text(text, source_name), source_name);
 }
 
 void read_pipeline_options(TomlTable& root, PipelineOptions& o) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "iceload/rundir/atomic.hpp"
 #include "iceload/rundir/error.hpp"
@@ -138,13 +139,19 @@ DofMetrics read_dof(const json& d, const char* dof) {
 }  // namespace
 
 Metrics read_metrics(const fs::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open file", file.string()));
+  std::stringstream contents;
+  contents << in.rdbuf();
+  return parse_metrics_text(contents.str(), file.string());
+}
+
+Metrics parse_metrics_text(std::string_view contents, const std::string& source_name) {
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(contents);
   } catch (const json::parse_error& e) {
-    throw InputError(fmt::format("{}: not JSON ({})", file.string(), e.what()));
+    throw InputError(fmt::format("{}: not JSON ({})", source_name, e.what()));
   }
   Metrics m;
   m.scenario = text(j, "scenario");

@@ -112,8 +112,10 @@ struct PipelineOptions {
   double max_condition = 1.0e3;  // refuse IMU layouts whose G(l_c) is worse conditioned
 };
 
-// Parses an options file ([attitude], [linear], [layout] tables); InputError on bad keys.
+// Parses an options file ([attitude], [linear], [layout] tables); InputError on bad keys. The
+// text overload reads the file's contents, `source_name` standing for the file in messages.
 PipelineOptions parse_pipeline_options(const std::filesystem::path& file);
+PipelineOptions parse_pipeline_options_text(std::string_view text, const std::string& source_name);
 class TomlTable;
 // The same tables read from an open TOML table (e.g. a scenario's [estimator]); the caller
 // finishes `root`.

@@ -7,6 +7,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -87,5 +88,7 @@ void write_metrics(const Metrics& m, const std::filesystem::path& file);
 // NaN (a three-element array as three NaN), a string as empty, samples as 0, an absent
 // consistency block as available = false; DoFs other than the six are ignored.
 Metrics read_metrics(const std::filesystem::path& file);
+// The same from the file's text, `source_name` standing for the file in messages.
+Metrics parse_metrics_text(std::string_view contents, const std::string& source_name);
 
 }  // namespace iceload::rundir
