@@ -6,6 +6,12 @@ option(ICELOAD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ICELOAD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ICELOAD_BUILD_SIMULATOR "Build the Bullet simulator" ON)
 option(ICELOAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ICELOAD_BUILD_FUZZERS "Build the parsers' libFuzzer targets, everything under ASan + UBSan (clang)"
+  OFF)
+if(ICELOAD_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "ICELOAD_BUILD_FUZZERS needs clang (libFuzzer): cmake --preset fuzz, or "
+    "CXX=clang++ in a fresh build directory")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -47,6 +53,9 @@ if(ICELOAD_BUILD_TESTS)
 endif()
 if(ICELOAD_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ICELOAD_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install: find_package(iceload) then target_link_libraries(app iceload::estimator) --------------

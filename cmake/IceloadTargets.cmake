@@ -1,4 +1,4 @@
-# Per-target warnings and the optional sanitizer build (no global flags).
+# Per-target warnings and the optional sanitizer and fuzzer builds (no global flags).
 function(iceload_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
@@ -7,6 +7,13 @@ function(iceload_target_defaults target)
   if(ICELOAD_SANITIZE)
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
       -fno-sanitize-recover=undefined)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+  if(ICELOAD_BUILD_FUZZERS)
+    # libFuzzer's coverage in every module, under the same sanitizers; the fuzz targets link
+    # -fsanitize=fuzzer (tests/fuzz)
+    target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link,address,undefined
+      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -10,3 +10,10 @@ target_include_directories(iceload_simulator PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(iceload_simulator PUBLIC iceload::estimator iceload::rundir PRIVATE PkgConfig::BULLET fmt::fmt
   GeographicLib::GeographicLib)
+if(ICELOAD_BUILD_FUZZERS)
+  # The hull's geometry, which every scenario parse runs (sim::told_vessel), without UBSan and
+  # coverage (ASan stays): 4-7× faster valid scenarios and sweeps under the fuzzers; it reads no
+  # text, only values the readers have checked (docs/fuzzing.md).
+  set_source_files_properties(src/hull.cpp PROPERTIES COMPILE_OPTIONS
+    "-fno-sanitize=undefined,fuzzer-no-link")
+endif()
