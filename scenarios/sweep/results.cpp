@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "iceload/estimator/error.hpp"
 #include "text_file.hpp"
@@ -71,6 +72,44 @@ void read_case(const fs::path& dir, SweepCaseResult& c, std::vector<std::string>
   }
 }
 
+// An integer of plan.json within T (nlohmann's get<int>() of 1e300 is undefined behaviour).
+template <typename T>
+T integer_of(const json& v, const fs::path& file, std::string_view key) {
+  if (v.is_number_unsigned() && std::in_range<T>(v.get<uint64_t>()))
+    return static_cast<T>(v.get<uint64_t>());
+  if (v.is_number_integer() && !v.is_number_unsigned() && std::in_range<T>(v.get<int64_t>()))
+    return static_cast<T>(v.get<int64_t>());
+  throw InputError(fmt::format("{}: '{}': {} is not an integer within [{}, {}]", file.string(), key,
+                               v.dump(), std::numeric_limits<T>::min(),
+                               std::numeric_limits<T>::max()));
+}
+
+// What summary.csv and the sweep report index by: values for every axis, and each case a plain
+// name (a directory of DIR/cases/) with a level of every axis within its values.
+void check_plan(const SweepResults& r, const fs::path& file) {
+  for (const SweepAxis& a : r.axes) {
+    if (a.labels.empty() || (!a.numeric.empty() && a.numeric.size() != a.labels.size())) {
+      throw InputError(fmt::format("{}: axis '{}': {} labels and {} numeric values", file.string(),
+                                   a.key, a.labels.size(), a.numeric.size()));
+    }
+  }
+  for (const SweepCaseResult& c : r.cases) {
+    if (c.id.empty() || c.id == "." || c.id == ".." || c.id.find_first_of("/\\") != c.id.npos)
+      throw InputError(fmt::format("{}: case id '{}' is not a plain name", file.string(), c.id));
+    if (c.levels.size() != r.axes.size()) {
+      throw InputError(fmt::format("{}: case {}: {} levels for {} axes", file.string(), c.id,
+                                   c.levels.size(), r.axes.size()));
+    }
+    for (size_t i = 0; i < c.levels.size(); ++i) {
+      if (c.levels[i] < 0 || static_cast<size_t>(c.levels[i]) >= r.axes[i].labels.size()) {
+        throw InputError(fmt::format("{}: case {}: level {} of axis '{}' (values 0..{})",
+                                     file.string(), c.id, c.levels[i], r.axes[i].key,
+                                     r.axes[i].labels.size() - 1));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(CaseStatus status) {
@@ -105,32 +144,35 @@ SweepResults collect_sweep(const fs::path& dir) {
   if (!fs::exists(file)) {
     throw InputError(fmt::format("{}: no plan.json (not a sweep directory)", dir.string()));
   }
-  json j;
-  try {
-    j = json::parse(read_text(file));
-  } catch (const std::exception& e) {
-    throw InputError(fmt::format("{}: {}", file.string(), e.what()));
-  }
   SweepResults r;
-  r.name = j.at("name").get<std::string>();
-  r.repeat = j.at("repeat").get<int>();
-  for (const json& a : j.at("axes")) {
-    SweepAxis ax;
-    ax.key = a.at("key").get<std::string>();
-    ax.line = a.at("line").get<int>();
-    ax.labels = a.at("labels").get<std::vector<std::string>>();
-    ax.numeric = a.at("numeric").get<std::vector<double>>();
-    r.axes.push_back(std::move(ax));
+  try {
+    const json j = json::parse(read_text(file));
+    r.name = j.at("name").get<std::string>();
+    r.repeat = integer_of<int>(j.at("repeat"), file, "repeat");
+    for (const json& a : j.at("axes")) {
+      SweepAxis ax;
+      ax.key = a.at("key").get<std::string>();
+      ax.line = integer_of<int>(a.at("line"), file, "line");
+      ax.labels = a.at("labels").get<std::vector<std::string>>();
+      ax.numeric = a.at("numeric").get<std::vector<double>>();
+      r.axes.push_back(std::move(ax));
+    }
+    for (const json& cj : j.at("cases")) {
+      SweepCaseResult c;
+      c.id = cj.at("id").get<std::string>();
+      for (const json& level : cj.at("levels").get_ref<const json::array_t&>())
+        c.levels.push_back(integer_of<int>(level, file, "levels"));
+      c.repeat = integer_of<int>(cj.at("repeat"), file, "repeat");
+      c.seed = integer_of<uint64_t>(cj.at("seed"), file, "seed");
+      r.cases.push_back(std::move(c));
+    }
+  } catch (const json::exception& e) {
+    // not JSON, or not of a plan's shape (a key missing, a value of another type)
+    throw InputError(fmt::format("{}: not a sweep plan ({})", file.string(), e.what()));
   }
-  for (const json& cj : j.at("cases")) {
-    SweepCaseResult c;
-    c.id = cj.at("id").get<std::string>();
-    c.levels = cj.at("levels").get<std::vector<int>>();
-    c.repeat = cj.at("repeat").get<int>();
-    c.seed = cj.at("seed").get<uint64_t>();
+  check_plan(r, file);
+  for (SweepCaseResult& c : r.cases)
     read_case(dir, c, r.metric_keys);
-    r.cases.push_back(std::move(c));
-  }
   return r;
 }
 

@@ -108,5 +108,42 @@ TEST(SweepStatus, UnreadableFilesAreErrorsNamingThem) {
   }
 }
 
+// Found by fuzzing (tests/fuzz, sweep_plan): a plan.json of the wrong shape escaped as nlohmann's
+// exceptions, and levels outside their axis indexed past the labels in summary.csv and the report.
+TEST(SweepStatus, PlanOfTheWrongShapeIsAnErrorNamingIt) {
+  const fs::path out = fresh_dir("plan_shape");
+  const std::string good =
+      R"({"name": "r", "repeat": 1, "base_seed": 0, "axes": [{"key": "ice.thickness_mean", )"
+      R"("line": 3, "labels": ["0.5", "1"], "numeric": [0.5, 1.0]}], "cases": [)"
+      R"({"id": "c0000", "levels": [0], "repeat": 0, "seed": 0}, )"
+      R"({"id": "c0001", "levels": [1], "repeat": 0, "seed": 0}]})";
+  write_file(out / "plan.json", good);
+  const SweepResults r = collect_sweep(out);
+  ASSERT_EQ(r.cases.size(), 2u);
+  EXPECT_EQ(r.cases[1].levels, (std::vector<int>{1}));
+  write_summary_csv(r, out / "summary.csv");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {R"("levels": [0])", R"("lelves": [0])"},     // the fuzzer's input: a key missing
+      {R"("levels": [1])", R"("levels": [2])"},     // past the axis's values
+      {R"("levels": [1])", R"("levels": [-1])"},    //
+      {R"("levels": [1])", R"("levels": [1, 0])"},  // more levels than axes
+      {R"("levels": [1])", R"("levels": ["1"])"},   // not a number
+      {R"("repeat": 1,)", R"("repeat": 1e300,)"},   // not an int (undefined behaviour before)
+      {R"("seed": 0})", R"("seed": -1})"},          // not a seed
+      {R"("id": "c0000")", R"("id": "../c0000")"},  // not a name of DIR/cases/
+      {R"("numeric": [0.5, 1.0])", R"("numeric": [0.5])"}};
+  for (const auto& [from, to] : bad) {
+    write_file(out / "plan.json", replace(from, to));
+    const std::string e = error_of([&] { collect_sweep(out); });
+    EXPECT_EQ(e.rfind((out / "plan.json").string() + ": ", 0), 0u) << to << ": " << e;
+  }
+}
+
 }  // namespace
 }  // namespace iceload::scenarios
