@@ -8,6 +8,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "iceload/rundir/atomic.hpp"
 #include "iceload/rundir/error.hpp"
@@ -96,6 +97,20 @@ double number(const json& j, const char* key) {
   return v && v->is_number() ? v->get<double>() : kNaN;
 }
 
+// A count (samples, windows): a number within long, truncated; else 0, as when absent (a cast of
+// NaN or 1e300 would be undefined behaviour).
+long count(const json& j, const char* key) {
+  const json* v = member(j, key);
+  if (!v || !v->is_number()) return 0;
+  if (v->is_number_unsigned()) {
+    const uint64_t u = v->get<uint64_t>();
+    return std::in_range<long>(u) ? static_cast<long>(u) : 0;
+  }
+  if (v->is_number_integer()) return v->get<long>();
+  const double d = v->get<double>();
+  return std::isfinite(d) && std::abs(d) < 9.0e18 ? static_cast<long>(d) : 0;
+}
+
 std::string text(const json& j, const char* key) {
   const json* v = member(j, key);
   return v && v->is_string() ? v->get<std::string>() : std::string{};
@@ -129,7 +144,7 @@ DofMetrics read_dof(const json& d, const char* dof) {
                      number(*c, "coverage_2sigma"), number(*c, "mean_sigma")};
     if (member(*c, "windows")) {
       m.consistency.mean_window = number(*c, "mean_window_s");
-      m.consistency.windows = static_cast<long>(number(*c, "windows"));
+      m.consistency.windows = count(*c, "windows");
       m.consistency.nees_of_means = number(*c, "nees_of_means");
     }
   }
@@ -150,7 +165,8 @@ Metrics parse_metrics_text(std::string_view contents, const std::string& source_
   json j;
   try {
     j = json::parse(contents);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // a syntax error, or a number out of range (out_of_range.406)
     throw InputError(fmt::format("{}: not JSON ({})", source_name, e.what()));
   }
   Metrics m;
@@ -158,8 +174,7 @@ Metrics parse_metrics_text(std::string_view contents, const std::string& source_
   m.pipeline = text(j, "pipeline");
   m.duration = number(j, "duration");
   m.skip = number(j, "skip");
-  const json* samples = member(j, "samples");
-  m.samples = samples && samples->is_number_integer() ? samples->get<long>() : 0;
+  m.samples = count(j, "samples");
   if (const json* dofs = member(j, "dofs"); dofs && dofs->is_object()) {
     for (const char* dof : kDofNames) {
       if (const json* d = member(*dofs, dof)) m.dofs.push_back(read_dof(*d, dof));

@@ -128,3 +128,29 @@ TEST(Metrics, NotJsonNamesTheFile) {
   }
   EXPECT_THROW(rundir::read_metrics(dir.path() / "none.json"), InputError);
 }
+
+// Found by fuzzing (tests/fuzz, metrics): a number beyond double escaped as nlohmann's
+// out_of_range, not InputError; and a count of null or 1e300 was cast to long (undefined).
+TEST(Metrics, NumbersOutOfRangeAreRefusedOrReadAsAbsent) {
+  const test::TempDir dir("metrics_range");
+  const fs::path file = dir.path() / "metrics.json";
+  std::ofstream(file) << R"({"duration": 0.34e82358165276084})";
+  try {
+    rundir::read_metrics(file);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": not JSON", 0), 0u) << e.what();
+  }
+  for (const std::string windows : {"null", "1e300", "-1e300", "\"3\"", "18446744073709551615"}) {
+    std::ofstream(file) << R"({"samples": 1e300, "dofs": {"X": {"consistency": {"nees": 1, )"
+                        << R"("windows": )" << windows << "}}}}";
+    const rundir::Metrics m = rundir::read_metrics(file);
+    ASSERT_EQ(m.dofs.size(), 1u) << windows;
+    EXPECT_EQ(m.dofs[0].consistency.windows, 0) << windows;
+    EXPECT_EQ(m.samples, 0) << windows;
+  }
+  std::ofstream(file) << R"({"samples": 5800, "dofs": {"X": {"consistency": {"windows": 12}}}})";
+  const rundir::Metrics m = rundir::read_metrics(file);
+  EXPECT_EQ(m.samples, 5800);
+  EXPECT_EQ(m.dofs[0].consistency.windows, 12);
+}
