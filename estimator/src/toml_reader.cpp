@@ -139,6 +139,43 @@ void TomlTable::finish() const {
   }
 }
 
+std::string toml_quoted(std::string_view text) {
+  // a basic string: backslash, quote and control characters escaped, the rest as it is
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if ((c >= 0 && c < 0x20) || c == 0x7f) {
+          out += fmt::format("\\u{:04X}", static_cast<int>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
 toml::table parse_toml_text(std::string_view text, const std::string& source_name) {
   try {
     return toml::parse(text, source_name);

@@ -238,8 +238,8 @@ std::string vessel_to_toml(const VesselParams& v) {
                  v.env.gravity, v.env.water_density, v.env.air_density);
   fmt::format_to(out, "water_viscosity = {}\n\n", v.env.water_viscosity);
   const ShipParticulars& sh = v.ship;
-  fmt::format_to(out, "[ship]\nname = \"{}\"\nmass = {}\nlength_overall = {}\n", sh.name, sh.mass,
-                 sh.length_overall);
+  fmt::format_to(out, "[ship]\nname = {}\nmass = {}\nlength_overall = {}\n", toml_quoted(sh.name),
+                 sh.mass, sh.length_overall);
   fmt::format_to(out, "length_waterline = {}\nbeam = {}\ndraught = {}\n", sh.length_waterline,
                  sh.beam, sh.draught);
   fmt::format_to(out, "added_mass_surge = {}\nadded_mass_sway = {}\n", sh.added_mass_surge,
@@ -285,9 +285,9 @@ std::string vessel_to_toml(const VesselParams& v) {
   if (v.model_uncertainty.present) {
     const ModelUncertainty& u = v.model_uncertainty;
     const auto n = u.covariance.rows();
-    fmt::format_to(out, "[model_uncertainty]\nsource = \"{}\"\nparameters = [", u.source);
+    fmt::format_to(out, "[model_uncertainty]\nsource = {}\nparameters = [", toml_quoted(u.source));
     for (Eigen::Index i = 0; i < n; ++i)
-      fmt::format_to(out, "{}\"{}\"", i ? ", " : "", u.names[static_cast<size_t>(i)]);
+      fmt::format_to(out, "{}{}", i ? ", " : "", toml_quoted(u.names[static_cast<size_t>(i)]));
     fmt::format_to(out, "]\nsigma = [");
     const Eigen::VectorXd sd = u.covariance.diagonal().cwiseSqrt();
     for (Eigen::Index i = 0; i < n; ++i)
@@ -311,14 +311,14 @@ std::string vessel_to_toml(const VesselParams& v) {
   }
   if (v.speed_log.present) {
     const SpeedLogMount& m = v.speed_log;
-    fmt::format_to(out, "\n[speed_log]\nfile = \"{}\"\nlever_arm = [{}, {}, {}]\n",
-                   m.file.generic_string(), m.lever_arm_b.x(), m.lever_arm_b.y(),
+    fmt::format_to(out, "\n[speed_log]\nfile = {}\nlever_arm = [{}, {}, {}]\n",
+                   toml_quoted(m.file.generic_string()), m.lever_arm_b.x(), m.lever_arm_b.y(),
                    m.lever_arm_b.z());
   }
   for (const ImuMount& m : v.imus) {
     const Vec3 a = m.installation * kRadToDeg;
-    fmt::format_to(out, "\n[[imu]]\nfile = \"{}\"\nlever_arm = [{}, {}, {}]\n",
-                   m.file.generic_string(), m.lever_arm_b.x(), m.lever_arm_b.y(),
+    fmt::format_to(out, "\n[[imu]]\nfile = {}\nlever_arm = [{}, {}, {}]\n",
+                   toml_quoted(m.file.generic_string()), m.lever_arm_b.x(), m.lever_arm_b.y(),
                    m.lever_arm_b.z());
     fmt::format_to(out, "installation = [{:.12g}, {:.12g}, {:.12g}]\n", a.x(), a.y(), a.z());
   }

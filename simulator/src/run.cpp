@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "iceload/estimator/toml_reader.hpp"
 #include "iceload/rundir/atomic.hpp"
 #include "iceload/rundir/csv.hpp"
 #include "iceload/rundir/layout.hpp"
@@ -25,8 +26,8 @@ std::string mounting_toml(const SimOptions& o, const std::vector<Vec3>& mounting
   for (size_t i = 0; i < mounting.size(); ++i) {
     const Vec3 a = mounting[i] * kRadToDeg;
     const Vec3 m = (mounting[i] - o.vessel.imus[i].installation) * kRadToDeg;
-    s += fmt::format("\n[[imu]]\nfile = \"{}\"\ninstallation = [{}, {}, {}]\n",
-                     o.vessel.imus[i].file.generic_string(), a.x(), a.y(), a.z());
+    s += fmt::format("\n[[imu]]\nfile = {}\ninstallation = [{}, {}, {}]\n",
+                     toml_quoted(o.vessel.imus[i].file.generic_string()), a.x(), a.y(), a.z());
     s += fmt::format("misalignment = [{}, {}, {}]\n", m.x(), m.y(), m.z());
   }
   return s;

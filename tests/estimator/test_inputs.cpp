@@ -226,6 +226,30 @@ TEST_F(InputFiles, VesselRoundTrip) {
       parse_vessel_toml_string(vessel_to_toml(oden_vessel()), "o.toml").seakeeping.present);
 }
 
+// Found by fuzzing (tests/fuzz, vessel: its round-trip check): names and paths were written
+// between quotes unescaped, so a quote or a backslash made a vessel.toml that does not read back.
+TEST_F(InputFiles, VesselStringsWithQuotesAndBackslashesRoundTrip) {
+  VesselParams v = oden_vessel();
+  v.ship.name = "Oden \"II\" \\ 'ice'\n\t";
+  v.imus[0].file = "sensors\\imu 1.csv";
+  v.imus[1].file = "sensors/\"imu2\".csv";
+  v.speed_log = {true, "C:\\logs\\speed.csv", Vec3(20.0, 0.0, 8.5)};
+  v.model_uncertainty.present = true;
+  v.model_uncertainty.source = "told \"by hand\"";
+  v.model_uncertainty.names = {"propulsion.thrust_deduction"};
+  v.model_uncertainty.covariance = Eigen::MatrixXd::Constant(1, 1, 0.01);
+  const std::string text = vessel_to_toml(v);
+  const VesselParams back = parse_vessel_toml_string(text, "quoted.toml");
+  EXPECT_EQ(back.ship.name, v.ship.name);
+  EXPECT_EQ(back.imus[0].file, v.imus[0].file);
+  EXPECT_EQ(back.imus[1].file, v.imus[1].file);
+  EXPECT_EQ(back.speed_log.file, v.speed_log.file);
+  EXPECT_EQ(back.model_uncertainty.source, v.model_uncertainty.source);
+  EXPECT_EQ(vessel_to_toml(back), text);
+  // Plain strings are written as before.
+  EXPECT_NE(vessel_to_toml(oden_vessel()).find("name = \"Oden\"\n"), std::string::npos);
+}
+
 TEST_F(InputFiles, ModelUncertaintyNamesKnownParametersAndAMatchingMatrix) {
   auto with = [&](const std::string& table) {
     return replace(oden_toml(), "[gnss]", "[model_uncertainty]\n" + table + "\n[gnss]");

@@ -49,6 +49,10 @@ class TomlTable {
   static const toml::table kEmpty;
 };
 
+// `text` as a TOML basic string, "..." with backslashes, quotes and control characters escaped
+// (for the hand-written TOML of vessel.toml and its kin: a name or path must read back as itself).
+std::string toml_quoted(std::string_view text);
+
 // Parse a whole file; syntax errors become InputError with file:line:column.
 toml::table parse_toml_file(const std::string& path);
 toml::table parse_toml_text(std::string_view text, const std::string& source_name);
