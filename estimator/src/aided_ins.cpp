@@ -159,7 +159,8 @@ void AidedIns::inject(const Eigen::Matrix<double, N, 1>& dx) {
   P_ = G * P_ * G.transpose();
 }
 
-double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double gate) {
+double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double gate,
+                             double sigma_scale) {
   const Mat3 R = q_nb_.toRotationMatrix();
   const Vec3 predicted = p_n_ - dt_back * v_n_ + R * l_b;
   const Eigen::Matrix<double, 3, N> H = gnss_jacobian(R, l_b, dt_back);
@@ -167,15 +168,17 @@ double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_bac
   Rm.diagonal() << opt_.sigma_gnss_horizontal * opt_.sigma_gnss_horizontal,
       opt_.sigma_gnss_horizontal * opt_.sigma_gnss_horizontal,
       opt_.sigma_gnss_vertical * opt_.sigma_gnss_vertical;
+  Rm *= sigma_scale * sigma_scale;
   return update<3>(p_ant_n - predicted, H, Rm, gate);
 }
 
-void AidedIns::reset_position(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double sigma) {
+void AidedIns::reset_position(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double sigma,
+                              double sigma_scale) {
   flush_covariance();
   P_.middleRows<3>(kPos).setZero();
   P_.middleCols<3>(kPos).setZero();
   P_.block<3, 3>(kPos, kPos) = sigma * sigma * Mat3::Identity();
-  update_gnss(p_ant_n, l_b, dt_back);
+  update_gnss(p_ant_n, l_b, dt_back, std::numeric_limits<double>::infinity(), sigma_scale);
 }
 
 Eigen::Matrix<double, 3, AidedIns::N> AidedIns::gnss_jacobian(const Mat3& R, const Vec3& l_b,

@@ -104,7 +104,8 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
       fault_detector_(lever_arms(vessel), accel_sigmas(vessel, options.aided),
                       options.aided.sigma_gyro, options.aided.imu_faults),
       gnss_gate_(3, options.gates.p_gnss, options.gates.gnss_reset_after),
-      heading_gate_(1, options.gates.p_heading, options.gates.heading_reset_after) {
+      heading_gate_(1, options.gates.p_heading, options.gates.heading_reset_after),
+      hdop_nominal_(options.gates.hdop_nominal) {
   for (size_t k = 0; k < vessel_.imus.size(); ++k) {
     R_bs_[k] = R_nb_from_euler(vessel_.imus[k].installation);
   }
@@ -250,7 +251,7 @@ void AidedPipeline::on_gnss(const GnssFix& fix) {
   if (!ned_) ned_.emplace(fix.lat_deg, fix.lon_deg, fix.alt);  // origin at the first fix
   const Vec3 p_ant_n = ned_->to_ned(fix.lat_deg, fix.lon_deg, fix.alt);
   if (!ins_.initialized()) init_fix_ = last_fix_;
-  last_fix_ = {fix.t, p_ant_n};
+  last_fix_ = NedFix{fix.t, p_ant_n, gnss_sigma_scale(fix.hdop, hdop_nominal_)};
   pending_fix_ = last_fix_;
 }
 
@@ -287,37 +288,30 @@ void AidedPipeline::on_speed_log(const SpeedLogSample& sample) {
 }
 
 void AidedPipeline::apply_aiding(double t) {
-  // Tells a gated update: the first, each power of ten, and every reset.
-  auto tell = [&](const char* what, const InnovationGate& gate, bool reset) {
-    const long n = gate.rejected();
-    if (reset) {
-      report(t, fmt::format("{}: {} rejected in a row (NIS above {:.1f}): restarted at the sensor",
-                            what, n, gate.threshold()));
-    } else if (n == 1 || n == 10 || n == 100 || n == 1000 || n % 10000 == 0) {
-      report(t, fmt::format("{} rejected by the innovation gate (NIS above {:.1f}): {} so far",
-                            what, gate.threshold(), n));
-    }
+  auto tell = [&](const char* what, const InnovationGate& gate, InnovationGate::Verdict v) {
+    if (auto m = gate.message(what, v)) report(t, *m);
   };
   if (pending_fix_) {
     const Vec3& l_b = vessel_.gnss.lever_arm_b;
-    const double dt_back = std::max(0.0, t - pending_fix_->first);
-    const double nis = ins_.update_gnss(pending_fix_->second, l_b, dt_back, gnss_gate_.threshold());
+    const double dt_back = std::max(0.0, t - pending_fix_->t);
+    const double nis = ins_.update_gnss(pending_fix_->p_ant_n, l_b, dt_back, gnss_gate_.threshold(),
+                                        pending_fix_->sigma_scale);
     switch (gnss_gate_.judge(nis)) {
       case InnovationGate::Verdict::accepted:
         nis_gnss_ = nis;
-        t_gnss_used_ = pending_fix_->first;
+        t_gnss_used_ = pending_fix_->t;
         if (auto m = gnss_monitor_.add(t, nis_gnss_)) report(t, *m);
         break;
       case InnovationGate::Verdict::rejected:
         pending_quality_ |= kQualityGnssRejected;
-        tell("GNSS fix", gnss_gate_, false);
+        tell("GNSS fix", gnss_gate_, InnovationGate::Verdict::rejected);
         break;
       case InnovationGate::Verdict::reset:
         // A run of rejections is a true jump: the position restarts at the fix (σ = 10 m).
-        ins_.reset_position(pending_fix_->second, l_b, dt_back, 10.0);
-        t_gnss_used_ = pending_fix_->first;
+        ins_.reset_position(pending_fix_->p_ant_n, l_b, dt_back, 10.0, pending_fix_->sigma_scale);
+        t_gnss_used_ = pending_fix_->t;
         pending_quality_ |= kQualityGnssRejected | kQualityGnssReset;
-        tell("GNSS fix", gnss_gate_, true);
+        tell("GNSS fix", gnss_gate_, InnovationGate::Verdict::reset);
         break;
       case InnovationGate::Verdict::skipped:
         break;
@@ -335,13 +329,13 @@ void AidedPipeline::apply_aiding(double t) {
         break;
       case InnovationGate::Verdict::rejected:
         pending_quality_ |= kQualityHeadingRejected;
-        tell("heading", heading_gate_, false);
+        tell("heading", heading_gate_, InnovationGate::Verdict::rejected);
         break;
       case InnovationGate::Verdict::reset:
         // A run of rejections: the gyrocompass is believed (the update applied ungated).
         ins_.update_heading(pending_heading_->heading, dt_back);
         pending_quality_ |= kQualityHeadingRejected;
-        tell("heading", heading_gate_, true);
+        tell("heading", heading_gate_, InnovationGate::Verdict::reset);
         break;
       case InnovationGate::Verdict::skipped:
         break;
@@ -460,10 +454,9 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
     const double roll = std::atan2(-f0.y(), -f0.z());
     const double pitch = std::atan2(f0.x(), std::hypot(f0.y(), f0.z()));
     const Mat3 R_nb = R_nb_from_euler(Vec3(roll, pitch, heading_->heading));
-    const Vec3 v_n =
-        (last_fix_->second - init_fix_->second) / (last_fix_->first - init_fix_->first);
-    ins_.initialize(epoch.t, R_nb, v_n, last_fix_->second - R_nb * vessel_.gnss.lever_arm_b);
-    t_gnss_used_ = last_fix_->first;  // the fixes it started from
+    const Vec3 v_n = (last_fix_->p_ant_n - init_fix_->p_ant_n) / (last_fix_->t - init_fix_->t);
+    ins_.initialize(epoch.t, R_nb, v_n, last_fix_->p_ant_n - R_nb * vessel_.gnss.lever_arm_b);
+    t_gnss_used_ = last_fix_->t;  // the fixes it started from
     pending_fix_.reset();
     pending_heading_.reset();
     t_ins_ = epoch.t;

@@ -80,6 +80,7 @@ double ImuFaultDetector::threshold(int imus) const {
 }
 
 ImuFaultDetector::Fit ImuFaultDetector::fit(const std::array<Vec6, kMaxImus>& y, std::uint32_t mask,
+                                            const Weights& w,
                                             std::array<Vec6, kMaxImus>* residual) const {
   Fit f;
   if (count(mask) < 3) return f;
@@ -91,11 +92,11 @@ ImuFaultDetector::Fit ImuFaultDetector::fit(const std::array<Vec6, kMaxImus>& y,
     if (!(mask & (1u << i))) continue;
     Eigen::Matrix<double, 3, 6> A;
     A << Mat3::Identity(), -skew(l_[i]);
-    const double wa = w_[i](0);
+    const double wa = w[i](0);
     N.noalias() += wa * A.transpose() * A;
     b.noalias() += wa * A.transpose() * y[i].head<3>();
-    w_sum += w_[i].tail<3>();
-    g_sum += w_[i].tail<3>().cwiseProduct(y[i].tail<3>());
+    w_sum += w[i].tail<3>();
+    g_sum += w[i].tail<3>().cwiseProduct(y[i].tail<3>());
   }
   const Eigen::LDLT<Mat6> ldlt(N);
   if (ldlt.info() != Eigen::Success) return f;
@@ -106,7 +107,7 @@ ImuFaultDetector::Fit ImuFaultDetector::fit(const std::array<Vec6, kMaxImus>& y,
     Vec6 r;
     r.head<3>() = y[i].head<3>() - x.head<3>() + skew(l_[i]) * x.tail<3>();
     r.tail<3>() = y[i].tail<3>() - omega;
-    f.chi2 += r.cwiseAbs2().dot(w_[i]);
+    f.chi2 += r.cwiseAbs2().dot(w[i]);
     if (residual) (*residual)[i] = r;
   }
   f.ok = std::isfinite(f.chi2);
@@ -114,15 +115,27 @@ ImuFaultDetector::Fit ImuFaultDetector::fit(const std::array<Vec6, kMaxImus>& y,
 }
 
 std::pair<int, double> ImuFaultDetector::isolate(const std::array<Vec6, kMaxImus>& y,
-                                                 std::uint32_t mask, double scale) const {
+                                                 std::uint32_t mask, const Weights& w) const {
   int best = -1;
   double best_chi2 = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < l_.size(); ++k) {
     if (!(mask & (1u << k))) continue;
-    const Fit f = fit(y, mask & ~(1u << k));
-    if (f.ok && scale * f.chi2 < best_chi2) best = static_cast<int>(k), best_chi2 = scale * f.chi2;
+    const Fit f = fit(y, mask & ~(1u << k), w);
+    if (f.ok && f.chi2 < best_chi2) best = static_cast<int>(k), best_chi2 = f.chi2;
   }
   return {best, best_chi2};
+}
+
+ImuFaultDetector::Weights ImuFaultDetector::window_weights(double mean_var) const {
+  Weights w{};
+  for (size_t k = 0; k < l_.size(); ++k) {
+    const Vec6 d = window_raw_[k] - slow_raw_[k];
+    const double k2 = opt_.scale_error * opt_.scale_error + opt_.misalignment * opt_.misalignment;
+    const double sa2 = k2 * d.head<3>().squaredNorm(), sg2 = k2 * d.tail<3>().squaredNorm();
+    for (int c = 0; c < 6; ++c)
+      w[k](c) = 1.0 / (mean_var / w_[k](c) + (c < 3 ? sa2 : sg2));
+  }
+  return w;
 }
 
 ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
@@ -145,6 +158,8 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
   // The stacked readings less the offsets; stuck readings; the running means.
   std::array<Vec6, kMaxImus> y{};
   const double a_mean = std::min(1.0, dt / opt_.window);
+  // offset_time's mean: a running mean at first, as the offsets
+  const double a_slow = std::max(dt / opt_.offset_time, dt / std::max(warm_ + dt, dt));
   std::uint32_t repeated = 0;
   // An IMU back from a gap restarts every running mean: the means of a rigid body agree only
   // when they weight the same epochs alike (the motion moves the readings by more than the
@@ -164,6 +179,10 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
     if (!(available & (1u << k))) continue;
     same_[k] = (repeated & (1u << k)) && live ? same_[k] + 1 : 0;
     y[k] << f_b[k] - omega_m.cross(omega_m.cross(l_[k])), omega_b[k];
+    if (!(seen_ & (1u << k))) slow_raw_[k] = y[k], seen_ |= 1u << k;
+    slow_raw_[k] += a_slow * (y[k] - slow_raw_[k]);
+    if (restart) window_raw_[k] = y[k];
+    window_raw_[k] += a_mean * (y[k] - window_raw_[k]);
     y[k] -= offset_[k];
     if (restart) mean_[k] = y[k], age_[k] = 0.0;
     mean_[k] += a_mean * (y[k] - mean_[k]);
@@ -191,9 +210,9 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
   }
   // The epoch's test: a spike is not used; `persist` epochs in a row exclude.
   std::uint32_t use = in;
-  Fit now = fit(y, in);
-  if (now.ok && now.chi2 > threshold(count(in))) {
-    const auto [k, chi2] = isolate(y, in, 1.0);
+  Fit now = fit(y, in, w_);
+  if (warm_ >= opt_.epoch_test_after && now.ok && now.chi2 > threshold(count(in))) {
+    const auto [k, chi2] = isolate(y, in, w_);
     if (k >= 0 && chi2 <= threshold(count(in) - 1)) {
       use &= ~(1u << k);
       res.sample_dropped = true;
@@ -213,12 +232,13 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
   const long step = std::lround(t / dt);
   const std::uint32_t in_warm = in & warm;
   if (warm_ >= opt_.offset_time && step % 10 == 0 && count(in_warm) >= 3) {
-    const Fit slow = fit(mean_, in_warm);
-    if (slow.ok && slow.chi2 / mean_var > threshold(count(in_warm))) {
-      const auto [k, chi2] = isolate(mean_, in_warm, 1.0 / mean_var);
+    const Weights w_mean = window_weights(mean_var);
+    const Fit slow = fit(mean_, in_warm, w_mean);
+    if (slow.ok && slow.chi2 > threshold(count(in_warm))) {
+      const auto [k, chi2] = isolate(mean_, in_warm, w_mean);
       if (k >= 0 && chi2 <= threshold(count(in_warm) - 1)) {
         exclude(k, fmt::format("the residual's {} s mean has χ² {:.0f} (threshold {:.0f}, {} dof)",
-                               opt_.window, slow.chi2 / mean_var, threshold(count(in_warm)),
+                               opt_.window, slow.chi2, threshold(count(in_warm)),
                                6 * count(in_warm) - 9));
         use &= in;
       }
@@ -227,9 +247,9 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
     for (size_t k = 0; k < n; ++k) {
       const std::uint32_t bit = 1u << k;
       if (!(excluded_ & bit)) continue;
-      const Fit with = fit(mean_, (in & warm) | bit);
+      const Fit with = fit(mean_, (in & warm) | bit, w_mean);
       const bool fits = (warm & bit) && same_[k] == 0 && with.ok &&
-                        with.chi2 / mean_var < 0.5 * threshold(count((in & warm) | bit));
+                        with.chi2 < 0.5 * threshold(count((in & warm) | bit));
       if (!fits) {
         fits_since_[k] = std::numeric_limits<double>::quiet_NaN();
       } else if (std::isnan(fits_since_[k])) {
@@ -245,7 +265,7 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
   // The offsets learn from the residuals of a consistent epoch (a running mean at first).
   if (!res.sample_dropped && now.ok) {
     std::array<Vec6, kMaxImus> r{};
-    fit(y, use, &r);
+    fit(y, use, w_, &r);
     const double gain = std::max(dt / opt_.offset_time, dt / std::max(warm_, dt));
     for (size_t k = 0; k < n; ++k)
       if (use & (1u << k)) offset_[k] += gain * r[k];

@@ -38,6 +38,14 @@ void IngestionGuard::on_gnss(const GnssFix& fix) {
          fix.t);
     return;
   }
+  if (!gnss_fix_measured(fix.fix_quality)) {
+    drop(fmt::format("GNSS fix quality {} (not a measured position)", fix.fix_quality), fix.t);
+    return;
+  }
+  if (!std::isnan(fix.hdop) && !(fix.hdop > 0.0 && fix.hdop <= limits_.hdop_max)) {
+    drop(fmt::format("GNSS HDOP outside (0, {}]", limits_.hdop_max), fix.t);
+    return;
+  }
   t_gnss_ = fix.t;
   inner_->on_gnss(fix);
 }
@@ -147,10 +155,12 @@ void IngestionGuard::report_health() const {
     report(drops_.entries()[i].t_first, dropped[i]);
   const std::vector<std::string> lines = quality_log_.summary();
   if (lines.empty()) return;
-  report(0.0, fmt::format("quality: {} of {} rows degraded", quality_log_.degraded_rows(),
-                          quality_log_.rows()));
+  // The account closes the run: it carries the last row's time.
+  const double t_end = quality_log_.t_last();
+  report(t_end, fmt::format("quality: {} of {} rows degraded", quality_log_.degraded_rows(),
+                            quality_log_.rows()));
   for (const std::string& line : lines)
-    report(0.0, "quality: " + line);
+    report(t_end, "quality: " + line);
 }
 
 }  // namespace iceload

@@ -30,19 +30,21 @@ void LinearMotionFilter::predict(double dt, const Mat3& R_nb, const Vec3& a_m) {
 }
 
 double LinearMotionFilter::update_position(const Vec3& p_ant_n, const Mat3& R_nb,
-                                           const Vec3& l_gnss_b, double gate) {
+                                           const Vec3& l_gnss_b, double gate, double sigma_scale) {
   const Vec3 offset_n = R_nb * l_gnss_b;
-  const Vec3 sd(opt_.sigma_gnss_horizontal, opt_.sigma_gnss_horizontal, opt_.sigma_gnss_vertical);
+  const Vec3 sd = sigma_scale * Vec3(opt_.sigma_gnss_horizontal, opt_.sigma_gnss_horizontal,
+                                     opt_.sigma_gnss_vertical);
   const Mat3 R = sd.cwiseAbs2().asDiagonal();
   return ukf_.update<3>([&](const State& x) { return Vec3Res(x.head<3>() + offset_n); }, p_ant_n, R,
                         [](const Vec3Res& a, const Vec3Res& b) { return Vec3Res(a - b); }, gate);
 }
 
 double LinearMotionFilter::update_velocity(const Vec3& v_ant_n, double dt, const Mat3& R_nb,
-                                           const Vec3& omega_b, const Vec3& l_gnss_b, double gate) {
+                                           const Vec3& omega_b, const Vec3& l_gnss_b, double gate,
+                                           double sigma_scale) {
   // Differencing two fixes: the noise is √2 σ_p / Δt per axis.
   const Vec3 sd =
-      std::sqrt(2.0) / dt *
+      std::sqrt(2.0) * sigma_scale / dt *
       Vec3(opt_.sigma_gnss_horizontal, opt_.sigma_gnss_horizontal, opt_.sigma_gnss_vertical);
   const Mat3 R = sd.cwiseAbs2().asDiagonal();
   const Vec3 lever_n = R_nb * omega_b.cross(l_gnss_b);  // antenna velocity from rotation

@@ -54,13 +54,13 @@ void PaperPipeline::on_heading(const HeadingSample& sample) {
   switch (heading_gate_.judge(nis)) {
     case InnovationGate::Verdict::rejected:
       pending_quality_ |= kQualityHeadingRejected;
-      tell_gate(sample.t, "heading", heading_gate_, false);
+      tell_gate(sample.t, "heading", heading_gate_, InnovationGate::Verdict::rejected);
       break;
     case InnovationGate::Verdict::reset:
       // A run of rejections: the gyrocompass is believed (the update applied ungated).
       attitude_.update_heading(sample.heading);
       pending_quality_ |= kQualityHeadingRejected;
-      tell_gate(sample.t, "heading", heading_gate_, true);
+      tell_gate(sample.t, "heading", heading_gate_, InnovationGate::Verdict::reset);
       break;
     default:
       break;
@@ -84,14 +84,16 @@ void PaperPipeline::on_gnss(const GnssFix& fix) {
   if (!ned_) ned_.emplace(fix.lat_deg, fix.lon_deg, fix.alt);  // origin at the first fix
   const Vec3 p_ant_n = ned_->to_ned(fix.lat_deg, fix.lon_deg, fix.alt);
   const Vec3& l_b = vessel_.gnss.lever_arm_b;
+  const double scale = gnss_sigma_scale(fix.hdop, options_.gates.hdop_nominal);
   if (linear_ready_) {
     advance_linear(fix.t);
-    const double nis = linear_.update_position(p_ant_n, R_nb_last_, l_b, gnss_gate_.threshold());
+    const double nis =
+        linear_.update_position(p_ant_n, R_nb_last_, l_b, gnss_gate_.threshold(), scale);
     switch (gnss_gate_.judge(nis)) {
       case InnovationGate::Verdict::rejected:
         // The fix is not used, nor differenced with the next one.
         pending_quality_ |= kQualityGnssRejected;
-        tell_gate(fix.t, "GNSS fix", gnss_gate_, false);
+        tell_gate(fix.t, "GNSS fix", gnss_gate_, InnovationGate::Verdict::rejected);
         note_failures(fix.t);
         return;
       case InnovationGate::Verdict::reset:
@@ -99,37 +101,33 @@ void PaperPipeline::on_gnss(const GnssFix& fix) {
         linear_.initialize(p_ant_n - R_nb_last_ * l_b, linear_.v_b());
         t_linear_ = fix.t;
         pending_quality_ |= kQualityGnssRejected | kQualityGnssReset;
-        tell_gate(fix.t, "GNSS fix", gnss_gate_, true);
+        tell_gate(fix.t, "GNSS fix", gnss_gate_, InnovationGate::Verdict::reset);
         break;
       default:
         if (options_.linear.use_gnss_velocity && last_fix_) {
-          const double dt = fix.t - last_fix_->first;
-          linear_.update_velocity((p_ant_n - last_fix_->second) / dt, dt, R_nb_last_, omega_last_,
-                                  l_b, gnss_gate_.threshold());
+          const double dt = fix.t - last_fix_->t;
+          const double pair_scale =
+              std::sqrt(0.5 * (scale * scale + last_fix_->sigma_scale * last_fix_->sigma_scale));
+          linear_.update_velocity((p_ant_n - last_fix_->p_ant_n) / dt, dt, R_nb_last_, omega_last_,
+                                  l_b, gnss_gate_.threshold(), pair_scale);
         }
     }
   } else if (attitude_ready_ && last_fix_) {
     // Start from the fix and the differenced velocity of the last two fixes, eq. (25).
-    const double dt = fix.t - last_fix_->first;
-    const Vec3 v_ant_n = (p_ant_n - last_fix_->second) / dt;
+    const double dt = fix.t - last_fix_->t;
+    const Vec3 v_ant_n = (p_ant_n - last_fix_->p_ant_n) / dt;
     const Vec3 v_b = R_nb_last_.transpose() * v_ant_n - omega_last_.cross(l_b);
     linear_.initialize(p_ant_n - R_nb_last_ * l_b, v_b);
     t_linear_ = fix.t;
     linear_ready_ = true;
   }
-  last_fix_ = {fix.t, p_ant_n};
+  last_fix_ = NedFix{fix.t, p_ant_n, scale};
   note_failures(fix.t);
 }
 
-void PaperPipeline::tell_gate(double t, const char* what, const InnovationGate& gate, bool reset) {
-  const long n = gate.rejected();
-  if (reset) {
-    report(t, fmt::format("{}: {} rejected in a row (NIS above {:.1f}): restarted at the sensor",
-                          what, n, gate.threshold()));
-  } else if (n == 1 || n == 10 || n == 100 || n == 1000 || n % 10000 == 0) {
-    report(t, fmt::format("{} rejected by the innovation gate (NIS above {:.1f}): {} so far", what,
-                          gate.threshold(), n));
-  }
+void PaperPipeline::tell_gate(double t, const char* what, const InnovationGate& gate,
+                              InnovationGate::Verdict verdict) {
+  if (auto m = gate.message(what, verdict)) report(t, *m);
 }
 
 void PaperPipeline::note_failures(double t) {

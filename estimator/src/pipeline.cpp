@@ -128,6 +128,7 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   gates.read("p_heading", o.gates.p_heading, 1e-15, 0.01);
   gates.read("gnss_reset_after", o.gates.gnss_reset_after, 1, 1000000);
   gates.read("heading_reset_after", o.gates.heading_reset_after, 1, 1000000);
+  gates.read("hdop_nominal", o.gates.hdop_nominal, 0.1, 100.0);
   gates.finish();
   TomlTable layout = root.table("layout");
   layout.read("max_condition", o.max_condition, 1.0, 1e12);
@@ -152,6 +153,11 @@ void read_pipeline_options(TomlTable& root, PipelineOptions& o) {
   aid.read("imu_fault_persist", f.persist, 1, 1000000);
   aid.read("imu_fault_stuck_epochs", f.stuck_epochs, 2, 1000000);
   aid.read("imu_fault_return_time", f.return_time, 0.0, 1e6);
+  aid.read("imu_fault_scale_error", f.scale_error, 0.0, 0.1);
+  double misalignment_deg = f.misalignment * kRadToDeg;
+  aid.read("imu_fault_misalignment", misalignment_deg, 0.0, 10.0);  // deg in the file
+  f.misalignment = misalignment_deg * kDegToRad;
+  aid.read("imu_fault_epoch_test_after", f.epoch_test_after, 0.0, 1e6);
   AidedInsOptions& n = g.ins;
   aid.read("accel_noise", n.accel_noise, 1e-9, kBig);
   aid.read("gyro_noise", n.gyro_noise, 1e-12, kBig);

@@ -41,6 +41,7 @@ std::string quality_name(int bit) {
 
 void QualityLog::add(double t, std::uint32_t quality) {
   ++rows_;
+  t_last_ = t;
   if (quality == 0) return;
   ++degraded_;
   for (int bit = 0; bit < 32; ++bit) {

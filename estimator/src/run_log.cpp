@@ -61,7 +61,8 @@ class RowSpool {
 struct RunLog::Streams {
   std::vector<CsvReader> imu;
   CsvReader gnss, heading, wind, prop;
-  std::optional<CsvReader> speed_log;  // when vessel.toml has [speed_log]
+  int gnss_fix_quality = -1, gnss_hdop = -1;  // value index of gnss.csv's optional columns
+  std::optional<CsvReader> speed_log;         // when vessel.toml has [speed_log]
   std::uintmax_t imu_bytes = 1;
 };
 
@@ -76,14 +77,30 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
   };
   CsvOptions values;
   values.allow_nan = options_.nan_samples;
+  // gnss.csv with those of its optional columns that the header has.
+  const std::filesystem::path gnss_file = run_dir / rundir::kGnssFile;
+  std::vector<std::string> gnss_columns = rundir::gnss_columns();
+  int fix_quality = -1, hdop = -1;
+  if (std::filesystem::exists(gnss_file)) {
+    const std::vector<std::string> header = csv_header(gnss_file);
+    for (const std::string& c : rundir::gnss_quality_columns()) {
+      if (std::find(header.begin(), header.end(), c) == header.end()) continue;
+      (c == "hdop" ? hdop : fix_quality) = static_cast<int>(gnss_columns.size());
+      gnss_columns.push_back(c);
+    }
+  }
   s_ = std::unique_ptr<Streams>(new Streams{
       {},
-      open(run_dir / rundir::kGnssFile, rundir::gnss_columns(), values),
+      open(gnss_file, gnss_columns, values),
       open(run_dir / rundir::kHeadingFile, rundir::heading_columns(), values),
       open(run_dir / rundir::kWindFile, rundir::wind_columns(), values),
       open(run_dir / rundir::kPropulsionFile, rundir::propulsion_columns(), values),
+      -1,
+      -1,
       std::nullopt,
   });
+  s_->gnss_fix_quality = fix_quality;
+  s_->gnss_hdop = hdop;
   for (const ImuMount& m : vessel.imus) {
     CsvOptions csv;
     csv.allow_nan = options_.imu_faults;  // the time column must be finite all the same
@@ -160,7 +177,16 @@ RunLogStats RunLog::play(Pipeline& pipeline,
       if (which < 0) break;
       if (which == 0) {
         const auto v = s.gnss.values();
-        pipeline.on_gnss({v[0], v[1], v[2], v[3]});
+        GnssFix fix{v[0], v[1], v[2], v[3]};
+        if (s.gnss_fix_quality >= 0) {
+          // An empty (NaN) fix quality is not logged; one that is not a GGA indicator (a whole
+          // number 0–9) counts as "no fix".
+          const double q = v[static_cast<size_t>(s.gnss_fix_quality)];
+          if (!std::isnan(q))
+            fix.fix_quality = q >= 0.0 && q <= 9.0 && q == std::floor(q) ? static_cast<int>(q) : 0;
+        }
+        if (s.gnss_hdop >= 0) fix.hdop = v[static_cast<size_t>(s.gnss_hdop)];
+        pipeline.on_gnss(fix);
         ++stats.gnss_fixes;
         gnss_ok = s.gnss.next();
       } else if (which == 1) {

@@ -192,6 +192,7 @@ void read_limits(TomlTable& root, VesselParams& v) {
   t.read("rudder_max_deg", l.rudder_max_deg, 1e-3, 180.0);
   t.read("wind_speed_max", l.wind_speed_max, 1e-3, 1e3);
   t.read("altitude_max", l.altitude_max, 1e-3, 1e6);
+  t.read("hdop_max", l.hdop_max, 0.1, 100.0);
   t.read("water_speed_max", l.water_speed_max, 1e-3, 1e3);
   t.read("heading_min_deg", l.heading_min_deg, -360.0, 360.0);
   t.read("heading_max_deg", l.heading_max_deg, -360.0, 720.0);
@@ -338,13 +339,13 @@ std::string vessel_to_toml(const VesselParams& v) {
     fmt::format_to(out,
                    "\n[limits]\naccel_range = {}\nangular_rate_max = {}\nrpm_max = {}\n"
                    "pitch_ratio_max = {}\nrudder_max_deg = {}\nwind_speed_max = {}\n"
-                   "altitude_max = {}\nwater_speed_max = {}\nheading_min_deg = {}\n"
+                   "altitude_max = {}\nhdop_max = {}\nwater_speed_max = {}\nheading_min_deg = {}\n"
                    "heading_max_deg = {}\ngnss_timeout = {}\nheading_timeout = {}\n"
                    "wind_timeout = {}\npropulsion_timeout = {}\n",
                    l.accel_range, l.angular_rate_max, l.rpm_max, l.pitch_ratio_max,
-                   l.rudder_max_deg, l.wind_speed_max, l.altitude_max, l.water_speed_max,
-                   l.heading_min_deg, l.heading_max_deg, l.gnss_timeout, l.heading_timeout,
-                   l.wind_timeout, l.propulsion_timeout);
+                   l.rudder_max_deg, l.wind_speed_max, l.altitude_max, l.hdop_max,
+                   l.water_speed_max, l.heading_min_deg, l.heading_max_deg, l.gnss_timeout,
+                   l.heading_timeout, l.wind_timeout, l.propulsion_timeout);
   }
   if (v.speed_log.present) {
     const SpeedLogMount& m = v.speed_log;

@@ -21,7 +21,7 @@ constexpr double kMarginLeft = 78.0, kMarginRight = 18.0, kMarginTop = 26.0, kMa
 Range data_range_x(const Panel& p) {
   Range r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (const Series& s : p.series) {
-    if (s.style == SeriesStyle::hline) continue;
+    if (s.style == SeriesStyle::hline || s.style == SeriesStyle::spans) continue;
     for (double v : s.x) {
       if (std::isfinite(v)) r.lo = std::min(r.lo, v), r.hi = std::max(r.hi, v);
     }
@@ -32,6 +32,7 @@ Range data_range_x(const Panel& p) {
 Range data_range_y(const Panel& p, const Range& xr) {
   Range r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (const Series& s : p.series) {
+    if (s.style == SeriesStyle::spans) continue;
     if (s.style == SeriesStyle::bars) r.lo = std::min(r.lo, 0.0);
     const bool in_x = s.style == SeriesStyle::line || s.style == SeriesStyle::band;
     for (const std::vector<double>* ys : {&s.y, &s.y2}) {
@@ -122,6 +123,21 @@ void draw_bars(cairo_t* cr, const PanelLayout& L, const Series& s) {
   cairo_stroke(cr);
 }
 
+// Shaded x intervals over the full plot height; each at least one pixel wide so that a single
+// degraded row stays visible.
+void draw_spans(cairo_t* cr, const PanelLayout& L, const Series& s) {
+  cairo_set_source_rgba(cr, s.color.r, s.color.g, s.color.b, 0.30);
+  for (size_t i = 0; i + 1 < s.x.size(); i += 2) {
+    if (!std::isfinite(s.x[i]) || !std::isfinite(s.x[i + 1])) continue;
+    const double x0 = std::max(L.left, L.to_pixel(s.x[i], 0).x());
+    const double x1 = std::min(L.right, L.to_pixel(s.x[i + 1], 0).x());
+    if (x1 < L.left || x0 > L.right) continue;
+    cairo_rectangle(cr, std::floor(x0), L.top, std::max(1.0, x1 - std::floor(x0)),
+                    L.bottom - L.top);
+  }
+  cairo_fill(cr);
+}
+
 // A translucent band between y and y2, one polygon per finite stretch, at most one upper and one
 // lower point per pixel column (the column's extremes), as draw_line.
 void draw_band(cairo_t* cr, const PanelLayout& L, const Series& s) {
@@ -206,6 +222,10 @@ void draw_panel(cairo_t* cr, const Panel& p, const PanelLayout& L) {
   cairo_clip(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const Series& s : p.series) {
+    if (s.style == SeriesStyle::spans) draw_spans(cr, L, s);
+  }
+  for (const Series& s : p.series) {
+    if (s.style == SeriesStyle::spans) continue;
     cairo_set_line_width(cr, s.width);
     set_dash(cr, s.dashed);
     cairo_set_source_rgb(cr, s.color.r, s.color.g, s.color.b);
@@ -219,6 +239,8 @@ void draw_panel(cairo_t* cr, const Panel& p, const PanelLayout& L) {
       case SeriesStyle::band:
         draw_band(cr, L, s);
         break;
+      case SeriesStyle::spans:
+        break;  // drawn first, behind everything
       case SeriesStyle::hline:
         if (!s.y.empty() && std::isfinite(s.y[0])) {
           const double y = L.to_pixel(0, s.y[0]).y();
@@ -279,8 +301,9 @@ void draw_panel(cairo_t* cr, const Panel& p, const PanelLayout& L) {
     const Series& s = *items[i];
     const double y = by + 4.0 + row * (double(i) + 0.5);
     cairo_set_source_rgb(cr, s.color.r, s.color.g, s.color.b);
-    if (s.style == SeriesStyle::bars || s.style == SeriesStyle::band) {
-      if (s.style == SeriesStyle::band)
+    if (s.style == SeriesStyle::bars || s.style == SeriesStyle::band ||
+        s.style == SeriesStyle::spans) {
+      if (s.style != SeriesStyle::bars)
         cairo_set_source_rgba(cr, s.color.r, s.color.g, s.color.b, 0.35);
       cairo_rectangle(cr, bx + 6, y - 5, 22, 10);
       cairo_fill(cr);

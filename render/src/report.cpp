@@ -14,6 +14,7 @@
 #include "figure_helpers.hpp"
 #include "iceload/estimator/error.hpp"
 #include "iceload/estimator/geometry.hpp"
+#include "iceload/estimator/quality.hpp"
 #include "iceload/render/html.hpp"
 #include "iceload/render/ice_plots.hpp"
 #include "iceload/render/plot.hpp"
@@ -630,8 +631,99 @@ std::string comparison_html(const RunData& run) {
   return h + "</table>\n";
 }
 
+// ---- degraded intervals -------------------------------------------------------------------------
+
+// The rows of estimate.csv whose `quality` is not 0, per fault class (QualityLog), and their
+// union as time spans for the plots. Rows closer than two row intervals join one span; a span
+// reaches one row interval past its last row (that row stands for the interval it ends).
+struct DegradedIntervals {
+  bool has_column = false;
+  QualityLog log;
+  std::vector<double> spans;  // [t0, t1, t0, t1, …] for SeriesStyle::spans
+};
+
+DegradedIntervals degraded_intervals(const Table& e) {
+  DegradedIntervals d;
+  const std::vector<double>* quality = e.find("quality");
+  if (!quality || e.rows() == 0) return d;
+  d.has_column = true;
+  const std::vector<double>& t = e.at("t");
+  std::vector<double> dts;
+  for (size_t i = 1; i < t.size(); ++i)
+    dts.push_back(t[i] - t[i - 1]);
+  double dt = 0.0;
+  if (!dts.empty()) {
+    std::nth_element(dts.begin(), dts.begin() + long(dts.size() / 2), dts.end());
+    dt = dts[dts.size() / 2];
+  }
+  d.log = QualityLog(2.0 * dt);
+  for (size_t i = 0; i < t.size(); ++i) {
+    const double q = (*quality)[i];
+    const auto bits = std::isfinite(q) && q > 0 ? static_cast<std::uint32_t>(q) : 0u;
+    d.log.add(t[i], bits);
+    if (bits == 0) continue;
+    if (!d.spans.empty() && t[i] - d.spans.back() <= dt * 1.0001) {
+      d.spans.back() = t[i] + dt;
+    } else {
+      d.spans.push_back(t[i]);
+      d.spans.push_back(t[i] + dt);
+    }
+  }
+  return d;
+}
+
+// Shades the degraded spans behind every time-series panel; the first panel of each figure
+// names them in its legend.
+void mark_degraded(std::vector<Plot>& plots, const DegradedIntervals& d) {
+  if (d.spans.empty()) return;
+  for (Plot& pl : plots) {
+    bool labelled = false;
+    for (Panel& p : pl.figure.panels) {
+      if (p.xlabel != "t (s)") continue;
+      Series s;
+      s.label = labelled ? "" : "degraded (quality ≠ 0)";
+      s.x = d.spans;
+      s.color = colors::orange;
+      s.style = SeriesStyle::spans;
+      p.series.insert(p.series.begin(), std::move(s));
+      labelled = true;
+    }
+  }
+}
+
+std::string quality_html(const DegradedIntervals& d) {
+  if (!d.has_column)
+    return "<p>estimate.csv has no <code>quality</code> column: the rows' health is unknown.</p>\n";
+  const long rows = d.log.rows(), bad = d.log.degraded_rows();
+  if (bad == 0) return fmt::format("<p>All {} rows are healthy (quality 0).</p>\n", rows);
+  std::string h = fmt::format(
+      "<p>{} of {} rows ({:.3g} %) are degraded, shaded orange in the plots. Per fault class "
+      "(the bits of the <code>quality</code> column):</p>\n<table><tr><th>fault class</th>"
+      "<th>bit</th><th>rows</th><th>% of rows</th><th>intervals</th><th>time ranges (s)</th></tr>",
+      bad, rows, 100.0 * double(bad) / double(rows));
+  constexpr size_t kMaxRanges = 12;
+  for (int bit = 0; bit < 32; ++bit) {
+    const QualityLog::Entry& e = d.log.entry(bit);
+    if (e.rows == 0) continue;
+    std::string ranges;
+    for (size_t i = 0; i < std::min(e.ranges.size(), kMaxRanges); ++i) {
+      ranges +=
+          fmt::format("{}{:.2f}–{:.2f}", i ? ", " : "", e.ranges[i].t_first, e.ranges[i].t_last);
+    }
+    if (e.ranges.size() > kMaxRanges)
+      ranges += fmt::format(" and {} more", e.ranges.size() - kMaxRanges);
+    h += fmt::format(
+        "<tr><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{:.3g}</td>"
+        "<td>{}</td><td style=\"text-align:left\">{}</td></tr>",
+        html_escape(quality_name(bit)), bit, e.rows, 100.0 * double(e.rows) / double(rows),
+        e.ranges.size(), ranges);
+  }
+  return h + "</table>\n";
+}
+
 void write_html(const fs::path& file, const RunData& run, const std::vector<Plot>& plots,
-                const std::vector<SceneImage>& scenes, int frames, bool video, double skip) {
+                const std::vector<SceneImage>& scenes, int frames, bool video, double skip,
+                const DegradedIntervals& degraded) {
   const std::string scenario = run.metrics && !run.metrics->scenario.empty()
                                    ? run.metrics->scenario
                                    : fs::absolute(run.dir).filename().string();
@@ -664,6 +756,7 @@ void write_html(const fs::path& file, const RunData& run, const std::vector<Plot
                    run.motion || run.loads ? "yes" : "no (real log)");
   h += fmt::format("<tr><th>scored after</th><td>{:g} s</td></tr>", skip);
   h += "</table>\n<h2>Metrics</h2>\n" + metrics_html(run) + comparison_html(run);
+  h += "<h2>Data quality</h2>\n" + quality_html(degraded);
   if (!scenes.empty()) {
     h += "<h2>Scene at key moments</h2>\n<p>Arrows: horizontal ice force on the hull at CO — red "
          "true, blue "
@@ -719,6 +812,8 @@ ReportSummary write_report(const fs::path& run_dir, const ReportOptions& o) {
   for (Plot& p : load_plots(run, o.plot_width, skip))
     plots.push_back(std::move(p));
   if (auto p = eq46_plot(run, o.plot_width, skip)) plots.push_back(std::move(*p));
+  const DegradedIntervals degraded = degraded_intervals(run.estimate);
+  mark_degraded(plots, degraded);
   for (const Plot& p : plots)
     write_png(p.figure, tmp / "plots" / p.file);
   log(fmt::format("{} plots", plots.size()));
@@ -736,11 +831,15 @@ ReportSummary write_report(const fs::path& run_dir, const ReportOptions& o) {
     }
   }
 
-  write_html(tmp / "index.html", run, plots, scenes, frames, video, skip);
+  write_html(tmp / "index.html", run, plots, scenes, frames, video, skip, degraded);
+  if (degraded.log.degraded_rows() > 0) {
+    log(fmt::format("{} degraded rows marked", degraded.log.degraded_rows()));
+  }
 
   // commit: replace RUN/report with the finished one
   report_dir.commit();
-  return {report_dir.path() / "index.html", int(plots.size()), int(scenes.size()), frames, video};
+  return {report_dir.path() / "index.html", int(plots.size()), int(scenes.size()), frames, video,
+          degraded.log.degraded_rows()};
 }
 
 }  // namespace iceload::render

@@ -20,9 +20,10 @@ const std::vector<std::string> kMotionColumns{"t", "roll", "pitch", "yaw", "u",
 
 // estimate.csv with the motion, the optional columns a report plots, and its ice DoFs.
 Table read_estimate(const fs::path& est_file, std::vector<std::string>& dofs) {
-  std::vector<std::string> optional{
-      "ax",         "ay",        "az",        "alphax",    "alphay",  "alphaz",  "roll_meas",
-      "pitch_meas", "ax_uncomp", "ay_uncomp", "az_uncomp", "ax_meas", "ay_meas", "az_meas"};
+  std::vector<std::string> optional{"ax",        "ay",        "az",        "alphax",
+                                    "alphay",    "alphaz",    "roll_meas", "pitch_meas",
+                                    "ax_uncomp", "ay_uncomp", "az_uncomp", "ax_meas",
+                                    "ay_meas",   "az_meas",   "quality"};
   if (!fs::exists(est_file)) throw InputError(fmt::format("{}: file not found", est_file.string()));
   const std::vector<std::string> header = csv_header(est_file);
   for (int d = 0; d < 6; ++d) {

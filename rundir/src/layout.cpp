@@ -22,6 +22,11 @@ const std::vector<std::string>& gnss_columns() {
   return c;
 }
 
+const std::vector<std::string>& gnss_quality_columns() {
+  static const std::vector<std::string> c = {"fix_quality", "hdop"};
+  return c;
+}
+
 const std::vector<std::string>& heading_columns() {
   static const std::vector<std::string> c = {"t", "heading"};
   return c;

@@ -124,7 +124,10 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
     imu.push_back(std::make_unique<CsvWriter>(dir / m.file, rundir::imu_columns(),
                                               noted(FaultLog::imu, static_cast<int>(i))));
   }
-  CsvWriter gnss(dir / rundir::kGnssFile, rundir::gnss_columns(), noted(FaultLog::gnss, -1));
+  std::vector<std::string> gnss_columns = rundir::gnss_columns();
+  for (const std::string& c : rundir::gnss_quality_columns())
+    gnss_columns.push_back(c);
+  CsvWriter gnss(dir / rundir::kGnssFile, gnss_columns, noted(FaultLog::gnss, -1));
   CsvWriter heading(dir / rundir::kHeadingFile, rundir::heading_columns(),
                     noted(FaultLog::heading, -1));
   CsvWriter wind(dir / rundir::kWindFile, rundir::wind_columns(), comment);
@@ -182,7 +185,9 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
     }
     if (s.gnss_due) {
       std::copy(s.gnss.begin(), s.gnss.end(), row.begin() + 1);
-      gnss.row(std::span<const double>(row.data(), 4));
+      row[4] = s.gnss_fix_quality;
+      row[5] = s.gnss_hdop;
+      gnss.row(std::span<const double>(row.data(), 6));
     }
     if (s.heading_due) {
       row[1] = s.heading;

@@ -177,6 +177,7 @@ void read_sensors(TomlTable& t, SensorParams& s, double physics_rate) {
   t.read("gnss_rate", s.gnss_rate, 0.01, 100.0);
   t.read("gnss_sigma_horizontal", s.gnss_sigma_horizontal, 0.0, 100.0);
   t.read("gnss_sigma_vertical", s.gnss_sigma_vertical, 0.0, 100.0);
+  t.read("gnss_hdop", s.gnss_hdop, 0.3, 20.0);
   if (t.has("origin")) {
     Vec3 o;
     t.read_vec3("origin", o);
@@ -279,6 +280,15 @@ void read_faults(TomlTable& t, SensorFaults& f, int imus) {
     }
   };
   windows("gnss_outage", f.gnss_outage);
+  windows("gnss_no_fix", f.gnss_no_fix);
+  for (TomlTable& c : t.array_of_tables("gnss_degraded")) {
+    GnssDegradedFault d;
+    d.when = read_window(c, true);
+    c.require("hdop");
+    c.read("hdop", d.hdop, 0.3, 99.9);
+    c.finish();
+    f.gnss_degraded.push_back(d);
+  }
   windows("heading_dropout", f.heading_dropout);
   windows("propulsion_stale", f.propulsion_stale);
   // IMU: one accelerometer axis stepped in bias or scale, or dead

@@ -45,6 +45,11 @@ std::vector<FaultNote> describe_faults(const SensorFaults& f) {
   }
   for (const FaultWindow& w : f.gnss_outage)
     note(FaultLog::gnss, -1, "gnss_outage", window_text(w));
+  for (const GnssDegradedFault& d : f.gnss_degraded)
+    note(FaultLog::gnss, -1, "gnss_degraded",
+         fmt::format("{}, hdop = {}", window_text(d.when), d.hdop));
+  for (const FaultWindow& w : f.gnss_no_fix)
+    note(FaultLog::gnss, -1, "gnss_no_fix", window_text(w));
   for (const GnssOffsetFault& s : f.gnss_spike) {
     note(FaultLog::gnss, -1, "gnss_spike",
          fmt::format("t = {}, north = {}, east = {}", s.when.t, s.north, s.east));
@@ -296,14 +301,20 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
   if (n % m.every.gnss == 0) {
     out.gnss_due = true;
     Vec3 p = s.p_n + s.R_nb * m.gnss_lever_arm_b;
+    const SensorFaults& faults = sp.faults;
+    // a degraded geometry: the HDOP reported and the noise grow together
+    double hdop = sp.gnss_hdop;
+    for (const GnssDegradedFault& d : faults.gnss_degraded) {
+      if (d.when.covers(in.t)) hdop = std::max(hdop, d.hdop);
+    }
+    const double noise_scale = hdop / sp.gnss_hdop;
     if (!nf) {
-      p += Vec3(sp.gnss_sigma_horizontal * st.gnss_rng.normal(),
-                sp.gnss_sigma_horizontal * st.gnss_rng.normal(),
-                sp.gnss_sigma_vertical * st.gnss_rng.normal());
+      p += noise_scale * Vec3(sp.gnss_sigma_horizontal * st.gnss_rng.normal(),
+                              sp.gnss_sigma_horizontal * st.gnss_rng.normal(),
+                              sp.gnss_sigma_vertical * st.gnss_rng.normal());
     }
     // faults: jumps in their window, a spike on the first fix at or after its t (spent even
     // when an outage drops that fix), no row in an outage
-    const SensorFaults& faults = sp.faults;
     for (const GnssOffsetFault& j : faults.gnss_jump) {
       if (j.when.covers(in.t)) p += Vec3(j.north, j.east, 0.0);
     }
@@ -319,6 +330,20 @@ void SensorSuite::sample_others(long n, const SensorInputs& in, Samples& out) {
     double lat, lon, h;
     geo_.to_geodetic(p, lat, lon, h);
     out.gnss = {lat, lon, h};
+    out.gnss_fix_quality = 1.0;
+    out.gnss_hdop = hdop;
+    // no fix: quality 0, the last position repeated, HDOP 99.9 (what receivers report)
+    bool no_fix = false;
+    for (const FaultWindow& w : faults.gnss_no_fix)
+      no_fix = no_fix || w.covers(in.t);
+    if (no_fix) {
+      out.gnss = st.have_fix ? st.last_fix : out.gnss;
+      out.gnss_fix_quality = 0.0;
+      out.gnss_hdop = 99.9;
+    } else if (out.gnss_due) {
+      st.have_fix = true;
+      st.last_fix = out.gnss;
+    }
   }
   // heading: the gyrocompass, true heading with white noise
   if (n % m.every.heading == 0) {

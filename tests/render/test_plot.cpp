@@ -70,6 +70,42 @@ TEST(Plot, KnownDataIsDrawnWhereTheAxesSay) {
   EXPECT_DOUBLE_EQ(L.to_pixel(10.0, 1.0).y(), L.top);
 }
 
+// Spans shade their x intervals over the full height behind the data, at least one pixel wide
+// for a zero-length interval, and do not widen the axes.
+TEST(Plot, SpansShadeTheirIntervalsAndLeaveTheAxes) {
+  Figure fig;
+  fig.width = 800;
+  fig.height = 500;
+  Panel p;
+  p.xlabel = "t (s)";
+  Series data{"", {0.0, 10.0}, {0.0, 1.0}, {0.0, 0.0, 1.0}, 1.0};
+  Series spans;
+  spans.x = {2.0, 4.0, 7.0, 7.0};
+  spans.color = {1.0, 0.5, 0.0};
+  spans.style = SeriesStyle::spans;
+  p.series = {spans, data};
+  fig.panels = {p};
+  const PanelLayout L = layout(fig).at(0);
+  EXPECT_DOUBLE_EQ(L.x.lo, 0.0);  // the data's range: the spans do not count
+  EXPECT_DOUBLE_EQ(L.x.hi, 10.0);
+  const fs::path file = fs::path(ICELOAD_BINARY_DIR) / "test_render_plot_spans.png";
+  write_png(fig, file);
+  const Image img = read_png(file);
+  // Orange at 30 % over white: (255, 217, 178); white outside.
+  auto tinted = [&](double x, double y_frac) {
+    const Eigen::Vector2d q = L.to_pixel(x, 0.0);
+    const uint8_t* px = img.pixel(int(q.x()), int(L.top + y_frac * (L.bottom - L.top)));
+    return px[0] > 240 && px[1] > 200 && px[1] < 235 && px[2] > 160 && px[2] < 195;
+  };
+  for (double yf : {0.1, 0.5, 0.9}) {
+    EXPECT_TRUE(tinted(3.0, yf)) << yf;
+    EXPECT_TRUE(tinted(7.0, yf)) << yf;  // zero length: one pixel
+    EXPECT_FALSE(tinted(1.5, yf)) << yf;
+    EXPECT_FALSE(tinted(5.0, yf)) << yf;
+    EXPECT_FALSE(tinted(8.0, yf)) << yf;
+  }
+}
+
 TEST(Plot, NiceTicksAndHistogram) {
   const std::vector<double> t = nice_ticks(0.0, 2800.0);
   ASSERT_FALSE(t.empty());

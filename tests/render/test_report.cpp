@@ -26,8 +26,11 @@ namespace fs = std::filesystem;
 
 // A 60 s run at 10 Hz: a slow turn, a sinusoidal ice load with a peak at t = 40 s, a scene
 // recorded at 1 Hz with five floes.
-// With `decelerate` the truth's surge speed falls from 6 to 3 m/s over 20–30 s.
-fs::path make_run(const std::string& name, bool with_scene = true, bool decelerate = false) {
+// With `decelerate` the truth's surge speed falls from 6 to 3 m/s over 20–30 s. With `degraded`
+// estimate.csv has a quality column: a sample dropped at t = 10 s, a GNSS outage over
+// 20.0–29.9 s, IMU 2 excluded over 45.0–47.0 s.
+fs::path make_run(const std::string& name, bool with_scene = true, bool decelerate = false,
+                  bool degraded = false) {
   const fs::path run = fs::path(ICELOAD_BINARY_DIR) / name;
   fs::remove_all(run);
   fs::create_directories(run / "truth");
@@ -41,6 +44,7 @@ fs::path make_run(const std::string& name, bool with_scene = true, bool decelera
   for (const char* comp : {"inertia", "prop", "hydro", "wind", "ice"})
     for (const char* d : {"X", "Y", "N"})
       est.push_back(std::string(comp) + "_" + d);
+  if (degraded) est.emplace_back("quality");
   std::vector<std::string> loads{"t",     "ice_X", "ice_Y", "ice_Z",
                                  "ice_K", "ice_M", "ice_N", "contacts"};
   CsvWriter we(run / "estimate.csv", est), wm(run / "truth" / "motion.csv", motion),
@@ -78,6 +82,13 @@ fs::path make_run(const std::string& name, bool with_scene = true, bool decelera
     for (double v :
          {1e5, 0.0, 0.0, 1.4e6, 0.0, 0.0, -4e5, 0.0, 0.0, 1e4, -1e5, 0.0, ice(t) + 5e4, 1e4, 2e5})
       e.push_back(v);
+    if (degraded) {
+      std::uint32_t q = 0;
+      if (i == 100) q |= 1u << 7;               // sample dropped
+      if (i >= 200 && i < 300) q |= 1u << 2;    // GNSS outage
+      if (i >= 450 && i <= 470) q |= 1u << 17;  // IMU 2 excluded
+      e.push_back(double(q));
+    }
     we.row(e);
     wl.row(std::vector<double>{t, ice(t), 0, 0, 0, 0, 2.1e5, 1});
   }
@@ -132,6 +143,31 @@ TEST(Report, WritesIndexPlotsAndScenes) {
   EXPECT_NE(html.str().find("synthetic &lt;test&gt;"), std::string::npos);  // escaped
   EXPECT_NE(html.str().find("t = 40.0 s"), std::string::npos);              // the largest load
   EXPECT_EQ(html.str().find("src=\"/"), std::string::npos);                 // relative links only
+}
+
+// The report names each fault class of the quality column with its rows and time ranges, and
+// says so when every row is healthy or the column is absent.
+TEST(Report, MarksDegradedIntervals) {
+  const fs::path run = make_run("test_render_report_degraded", false, false, true);
+  const ReportSummary s = write_report(run);
+  EXPECT_EQ(s.degraded_rows, 1 + 100 + 21);
+  std::stringstream html;
+  html << std::ifstream(run / "report" / "index.html").rdbuf();
+  const std::string h = html.str();
+  EXPECT_NE(h.find("122 of 601 rows"), std::string::npos);
+  EXPECT_NE(h.find("<td style=\"text-align:left\">GNSS outage</td><td>2</td><td>100</td>"),
+            std::string::npos);
+  EXPECT_NE(h.find("20.00–29.90"), std::string::npos);
+  EXPECT_NE(h.find("IMU 2 excluded</td><td>17</td><td>21</td>"), std::string::npos);
+  EXPECT_NE(h.find("45.00–47.00"), std::string::npos);
+  EXPECT_NE(h.find("sample dropped</td><td>7</td><td>1</td>"), std::string::npos);
+  EXPECT_EQ(h.find("IMU 1 excluded"), std::string::npos);
+
+  const fs::path bare = make_run("test_render_report_no_quality", false);
+  EXPECT_EQ(write_report(bare).degraded_rows, 0);
+  std::stringstream html2;
+  html2 << std::ifstream(bare / "report" / "index.html").rdbuf();
+  EXPECT_NE(html2.str().find("has no <code>quality</code> column"), std::string::npos);
 }
 
 TEST(Report, AnimateWritesEveryFrame) {

@@ -94,13 +94,16 @@ class AidedIns {
   void flush_covariance();
 
   // GNSS antenna position (local NED) at lever arm l_b, `dt_back` seconds before now (≥ 0; the
-  // fix is compared with the nominal position extrapolated back). Returns the NIS (3 dof); above
-  // `gate` the update is not applied (the innovation gate).
+  // fix is compared with the nominal position extrapolated back), its σ the options' times
+  // `sigma_scale` (HDOP weighting). Returns the NIS (3 dof); above `gate` the update is not
+  // applied (the innovation gate).
   double update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back = 0.0,
-                     double gate = std::numeric_limits<double>::infinity());
+                     double gate = std::numeric_limits<double>::infinity(),
+                     double sigma_scale = 1.0);
   // A true jump (a run of gated fixes): the position's covariance set to σ² per axis,
   // uncorrelated, then the fix applied ungated — the position restarts at the fixes.
-  void reset_position(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double sigma);
+  void reset_position(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double sigma,
+                      double sigma_scale = 1.0);
   // Gyrocompass heading (rad). Returns the NIS (1 dof), gated alike.
   double update_heading(double heading, double dt_back = 0.0,
                         double gate = std::numeric_limits<double>::infinity());

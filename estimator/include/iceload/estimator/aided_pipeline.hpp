@@ -167,8 +167,8 @@ class AidedPipeline final : public Pipeline {
   std::optional<HeadingSample> heading_, pending_heading_;
   std::optional<WindSample> wind_;
   std::optional<PropulsionSample> propulsion_;
-  std::optional<std::pair<double, Vec3>> last_fix_, pending_fix_;  // time, antenna NED
-  std::optional<std::pair<double, Vec3>> init_fix_;
+  std::optional<NedFix> last_fix_, pending_fix_;
+  std::optional<NedFix> init_fix_;
   std::optional<SpeedLogSample> pending_log_;
   Vec3 current_n_ = Vec3::Zero();  // water over ground, NED (zero without a speed log)
   double current_weight_ = 0.0;    // samples in the current's mean so far (1/n, then dt/τ)
@@ -180,6 +180,7 @@ class AidedPipeline final : public Pipeline {
   NisMonitor gnss_monitor_, heading_monitor_;
   ImuFaultDetector fault_detector_;          // IMUs that do not fit the others
   InnovationGate gnss_gate_, heading_gate_;  // innovation gates (innovation_gate.hpp)
+  double hdop_nominal_;                      // [gates] hdop_nominal: the HDOP of σ_gnss
   std::optional<double> t_gnss_used_;        // the last fix applied
   double t_fault_ = std::nan("");
   // Uncertainty from the INS, refreshed at each covariance node.

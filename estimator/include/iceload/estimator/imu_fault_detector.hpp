@@ -36,6 +36,18 @@ struct ImuFaultOptions {
   int persist = 10;           // epochs in a row above the threshold that exclude an IMU
   int stuck_epochs = 20;      // identical readings in a row that make an IMU stuck
   double return_time = 10.0;  // s consistent before an excluded IMU is taken back
+  // What the learnt offsets cannot follow: they hold for the readings they were learnt at, and a
+  // change of the motion (a turn, a heel) moves each IMU's residual by its scale-factor error and
+  // its installation error times the change. The windowed test adds
+  // (scale_error² + misalignment²) · |window mean − offset-time mean|² per channel to its variance
+  // (docs/robustness.md, "False alarms"). scale_error: the datasheet's (MEMS 0.1 %);
+  // misalignment: 1σ per axis of the installation angles in vessel.toml — a mounting tolerance
+  // (0.5°) without calibration, the calibration's accuracy (e.g. 0.05°) after it.
+  double scale_error = 1e-3;
+  double misalignment = 0.5 * kDegToRad;  // rad
+  // s of data before the epoch test runs: the offsets start from zero and are a running mean of
+  // the residuals at first; after 1 s (100 epochs at 100 Hz) their noise adds 1 % to the test's.
+  double epoch_test_after = 1.0;
 };
 
 // The χ² quantile with `dof` degrees of freedom at upper-tail probability p (Q(k/2, x/2) = p).
@@ -67,18 +79,25 @@ class ImuFaultDetector {
     bool ok = false;
     double chi2 = 0.0;
   };
-  // χ² of the stacked vector `y` over the IMUs of `mask`; with `residual`, r = y − H x̂.
-  Fit fit(const std::array<Vec6, kMaxImus>& y, std::uint32_t mask,
+  using Weights = std::array<Vec6, kMaxImus>;  // 1/σ² per IMU and channel
+  // χ² of the stacked vector `y` over the IMUs of `mask` with weights `w` (the accelerometers'
+  // first entry stands for all three); with `residual`, r = y − H x̂.
+  Fit fit(const std::array<Vec6, kMaxImus>& y, std::uint32_t mask, const Weights& w,
           std::array<Vec6, kMaxImus>* residual = nullptr) const;
   // The IMU of `mask` whose removal leaves the lowest χ², and that χ².
   std::pair<int, double> isolate(const std::array<Vec6, kMaxImus>& y, std::uint32_t mask,
-                                 double scale) const;
+                                 const Weights& w) const;
+  // The weights of the window means: the noise of a mean plus the scale error of the motion's
+  // change (ImuFaultOptions::scale_error).
+  Weights window_weights(double mean_var) const;
   int count(std::uint32_t mask) const;
 
   std::vector<Vec3> l_;
   std::array<Vec6, kMaxImus> w_;  // weights 1/σ² per channel
   ImuFaultOptions opt_;
   std::array<Vec6, kMaxImus> offset_{}, mean_{}, last_{};
+  // The readings' own means (offsets not taken off): over the window and over offset_time.
+  std::array<Vec6, kMaxImus> window_raw_{}, slow_raw_{};
   std::array<int, kMaxImus> same_{}, above_{};
   std::array<double, kMaxImus> fits_since_{};
   std::array<double, kMaxImus> age_{};  // s of running mean since the IMU (re)appeared

@@ -5,8 +5,12 @@
 // measurement instead of rejecting for ever.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "iceload/estimator/imu_fault_detector.hpp"
 
@@ -17,7 +21,16 @@ struct GateOptions {
   double p_heading = 1e-6;       // of one heading (1 dof)
   int gnss_reset_after = 5;      // GNSS rejections in a row that re-initialise the position
   int heading_reset_after = 10;  // heading rejections in a row that re-initialise the heading
+  // A fix's σ is the filter's σ_gnss at this HDOP; a fix reporting a larger HDOP is weighted
+  // with σ_gnss · HDOP / hdop_nominal (position error ≈ HDOP × range error; Kaplan & Hegarty,
+  // "Understanding GPS", §7.3). A smaller HDOP is not trusted beyond σ_gnss.
+  double hdop_nominal = 1.0;
 };
+
+// The factor on σ_gnss for a fix of this HDOP (NaN: not in the log, factor 1).
+inline double gnss_sigma_scale(double hdop, double hdop_nominal) {
+  return std::isfinite(hdop) ? std::max(1.0, hdop / hdop_nominal) : 1.0;
+}
 
 class InnovationGate {
  public:
@@ -40,6 +53,9 @@ class InnovationGate {
   }
   long rejected() const { return rejected_; }
   long resets() const { return resets_; }
+  // What to tell of the verdict just given on stream `what` ("GNSS fix", "heading"): every
+  // reset, and the first rejection and each power of ten; nullopt for the rest.
+  std::optional<std::string> message(std::string_view what, Verdict verdict) const;
 
  private:
   double threshold_;

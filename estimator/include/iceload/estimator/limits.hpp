@@ -19,6 +19,10 @@ struct SensorLimits {
   double wind_speed_max = 100.0;  // m/s
   // GNSS: latitude in ±90°, longitude in ±180°, altitude in ±altitude_max.
   double altitude_max = 1000.0;  // m
+  // GNSS fixes reporting an HDOP above this are dropped (where gnss.csv has an hdop column);
+  // below it they are weighted by HDOP ([gates] hdop_nominal). A fix quality that is not a
+  // measured position (GGA 0, 6, 7, 8) is dropped always.
+  double hdop_max = 10.0;
   // Speed log: |water speed| per axis.
   double water_speed_max = 25.0;  // m/s
   // Heading: in [heading_min_deg, heading_max_deg] (a gyrocompass reports 0–360°).

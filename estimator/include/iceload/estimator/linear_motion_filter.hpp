@@ -31,14 +31,17 @@ class LinearMotionFilter {
   void initialize(const Vec3& p_n, const Vec3& v_b);
   // Eqs. (28)–(30) with attitude R_nb (eqs. (31)–(32)) and a^m over dt.
   void predict(double dt, const Mat3& R_nb, const Vec3& a_m);
-  // GNSS antenna position p_ant_n (local NED) with lever arm l_b. Returns NIS (3 dof); above
-  // `gate` the update is not applied.
+  // GNSS antenna position p_ant_n (local NED) with lever arm l_b, σ the options' times
+  // `sigma_scale` (HDOP weighting). Returns NIS (3 dof); above `gate` the update is not applied.
   double update_position(const Vec3& p_ant_n, const Mat3& R_nb, const Vec3& l_gnss_b,
-                         double gate = std::numeric_limits<double>::infinity());
-  // Ṗ_m of eq. (25) from two fixes dt apart (NED, antenna). Returns NIS (3 dof), gated alike.
+                         double gate = std::numeric_limits<double>::infinity(),
+                         double sigma_scale = 1.0);
+  // Ṗ_m of eq. (25) from two fixes dt apart (NED, antenna), `sigma_scale` the root mean square of
+  // the two fixes' factors. Returns NIS (3 dof), gated alike.
   double update_velocity(const Vec3& v_ant_n, double dt, const Mat3& R_nb, const Vec3& omega_b,
                          const Vec3& l_gnss_b,
-                         double gate = std::numeric_limits<double>::infinity());
+                         double gate = std::numeric_limits<double>::infinity(),
+                         double sigma_scale = 1.0);
 
   Vec3 p_n() const { return ukf_.x().head<3>(); }
   Vec3 v_b() const { return ukf_.x().segment<3>(3); }

@@ -43,7 +43,8 @@ class PaperPipeline final : public Pipeline {
   // Counts the filters' new factorisation failures at t into health_ and the next row's quality.
   void note_failures(double t);
   // Tells a gated update: the first, each power of ten, and every reset.
-  void tell_gate(double t, const char* what, const InnovationGate& gate, bool reset);
+  void tell_gate(double t, const char* what, const InnovationGate& gate,
+                 InnovationGate::Verdict verdict);
 
   VesselParams vessel_;
   PipelineOptions options_;
@@ -60,7 +61,7 @@ class PaperPipeline final : public Pipeline {
   std::optional<HeadingSample> heading_;
   std::optional<WindSample> wind_;
   std::optional<PropulsionSample> propulsion_;
-  std::optional<std::pair<double, Vec3>> last_fix_;  // time, antenna NED
+  std::optional<NedFix> last_fix_;
   // Inputs of the next linear-motion prediction (forward Euler uses the previous epoch's).
   Mat3 R_nb_last_ = Mat3::Identity();
   Vec3 a_m_last_ = Vec3::Zero();

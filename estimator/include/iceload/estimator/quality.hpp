@@ -66,12 +66,14 @@ class QualityLog {
   const Entry& entry(int bit) const { return entries_[static_cast<size_t>(bit)]; }
   long rows() const { return rows_; }
   long degraded_rows() const { return degraded_; }
+  double t_last() const { return t_last_; }  // time of the last row added
   // One line per bit that was ever set: "<name>: N rows (x %) in M ranges: a–b s, …".
   std::vector<std::string> summary(int max_ranges = 4) const;
 
  private:
   double gap_;
   long rows_ = 0, degraded_ = 0;
+  double t_last_ = 0.0;
   std::array<Entry, 32> entries_;
 };
 

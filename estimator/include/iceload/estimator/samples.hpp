@@ -38,7 +38,24 @@ struct ImuEpoch {
 struct GnssFix {
   double t = 0.0;
   double lat_deg = 0.0, lon_deg = 0.0, alt = 0.0;  // antenna, WGS84
+  // Where the log has them (gnss.csv's optional columns): the fix quality indicator of NMEA GGA
+  // (0 no fix, 1 GPS, 2 DGPS, 3 PPS, 4 RTK fixed, 5 RTK float, 6 estimated, 7 manual,
+  // 8 simulation; −1 not logged) and the horizontal dilution of precision (NaN not logged).
+  int fix_quality = -1;
+  double hdop = std::numeric_limits<double>::quiet_NaN();
 };
+
+// A fix as the pipelines keep it: the antenna in local NED and the factor on its σ (HDOP).
+struct NedFix {
+  double t = 0.0;
+  Vec3 p_ant_n = Vec3::Zero();
+  double sigma_scale = 1.0;
+};
+
+// Whether a GGA fix quality is a measured position (1–5; −1, not logged, counts as measured).
+inline bool gnss_fix_measured(int fix_quality) {
+  return fix_quality == -1 || (fix_quality >= 1 && fix_quality <= 5);
+}
 
 struct HeadingSample {
   double t = 0.0;

@@ -19,6 +19,8 @@ enum class SeriesStyle {
   bars,   // histogram: x are the n+1 bin edges, y the n bar heights
   hline,  // horizontal line at y[0] across the panel (x ignored)
   band,   // filled between y (lower) and y2 (upper) over x, translucent; NaN breaks it
+  spans,  // x intervals [x[2i], x[2i+1]] shaded over the panel's full height, behind the data
+          // (y ignored; they do not widen the axes)
 };
 
 struct Series {

@@ -23,6 +23,7 @@ struct ReportSummary {
   std::filesystem::path index;  // RUN/report/index.html
   int plots = 0, scenes = 0, frames = 0;
   bool video = false;
+  long degraded_rows = 0;  // estimate rows with quality ≠ 0, shaded in the plots
 };
 
 ReportSummary write_report(const std::filesystem::path& run_dir, const ReportOptions& options = {});

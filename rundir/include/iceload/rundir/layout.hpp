@@ -49,11 +49,15 @@ inline constexpr std::array<const char*, 6> kCompareNames = {
 std::string imu_file(int k);
 
 // ---- columns (each list starts with "t", seconds) --------------------------------------------
-const std::vector<std::string>& imu_columns();         // t,fx,fy,fz,wx,wy,wz
-const std::vector<std::string>& gnss_columns();        // t,lat,lon,alt
-const std::vector<std::string>& heading_columns();     // t,heading
-const std::vector<std::string>& wind_columns();        // t,speed,angle
-const std::vector<std::string>& propulsion_columns();  // t,rpm_port,...,rudder_stbd
+const std::vector<std::string>& imu_columns();   // t,fx,fy,fz,wx,wy,wz
+const std::vector<std::string>& gnss_columns();  // t,lat,lon,alt
+// Optional columns of gnss.csv after those, as a receiver's GGA sentence gives them: the fix
+// quality indicator (0 no fix, 1 GPS, 2 DGPS, 4 RTK fixed, 5 RTK float, 6 estimated, …) and the
+// HDOP. Either may be absent; the simulator writes both.
+const std::vector<std::string>& gnss_quality_columns();  // fix_quality,hdop
+const std::vector<std::string>& heading_columns();       // t,heading
+const std::vector<std::string>& wind_columns();          // t,speed,angle
+const std::vector<std::string>& propulsion_columns();    // t,rpm_port,...,rudder_stbd
 // Optional columns of propulsion.csv after those: shaft torque (N m) and shaft power (W) per
 // shaft, as torque meters log them (the simulator writes them with its independent truth).
 const std::vector<std::string>& propulsion_shaft_columns();  // torque_port,...,power_stbd

@@ -69,6 +69,13 @@ struct GnssOffsetFault {
   double north = 0.0, east = 0.0;  // m
 };
 
+// gnss_degraded: the receiver reports `hdop` and its noise grows by hdop / gnss_hdop (a poor
+// satellite geometry, multipath near ice ridges or the superstructure).
+struct GnssDegradedFault {
+  FaultWindow when;
+  double hdop = 5.0;
+};
+
 // imu_bias_step (value in m/s²), imu_scale_step (value relative: (1 + value) f), imu_axis_dead
 // (reads 0): one accelerometer axis of one IMU.
 struct ImuAxisFault {
@@ -89,6 +96,8 @@ struct ImuFault {
 struct SensorFaults {
   std::vector<GnssOffsetFault> gnss_jump, gnss_spike;
   std::vector<FaultWindow> gnss_outage;  // no GNSS rows
+  std::vector<GnssDegradedFault> gnss_degraded;
+  std::vector<FaultWindow> gnss_no_fix;  // rows of fix quality 0 repeating the last position
   std::vector<ImuAxisFault> imu_bias_step, imu_scale_step, imu_axis_dead;
   std::vector<ImuFault> imu_stuck, imu_saturation;
   std::vector<FaultWindow> heading_dropout;   // no heading rows
@@ -112,6 +121,9 @@ struct SensorParams {
   double gnss_rate = 1.0;                 // Hz
   double gnss_sigma_horizontal = 0.5;     // m
   double gnss_sigma_vertical = 1.0;       // m
+  // The HDOP the receiver reports in open sky, at which the σ above hold (GPS + GLONASS at 81° N:
+  // about 0.8–1.0); gnss.csv logs it with fix quality 1 (GGA).
+  double gnss_hdop = 0.9;
   double origin_lat = 81.0, origin_lon = 20.0, origin_alt = 0.0;  // deg, deg, m (north of Svalbard)
   double heading_rate = 10.0;                                     // Hz
   double heading_sigma = 0.1 * kDegToRad;
@@ -206,6 +218,8 @@ class SensorSuite {
     double speed_log_scale = 0.0;  // s of (1 + s) v, drawn once
     // faults: the spikes done, the readings held by stuck IMUs and by a stale propulsion log
     std::vector<char> spike_done;
+    bool have_fix = false;
+    std::array<double, 3> last_fix{};  // lat, lon, alt: what a receiver without a fix repeats
     std::vector<char> stuck_held;
     std::vector<std::array<double, 6>> stuck_reading;
     bool have_propulsion = false;

@@ -42,7 +42,9 @@ struct Samples {
   std::vector<std::array<double, 6>> imu;  // per IMU: fx, fy, fz, wx, wy, wz (empty: none due)
   bool imu_due = false;
   bool gnss_due = false;
-  std::array<double, 3> gnss{};  // lat, lon (deg), alt (m)
+  std::array<double, 3> gnss{};   // lat, lon (deg), alt (m)
+  double gnss_fix_quality = 1.0;  // GGA fix quality indicator (1 GPS, 0 no fix)
+  double gnss_hdop = 0.0;
   bool heading_due = false;
   double heading = 0.0;  // deg, [0, 360)
   bool wind_due = false;
