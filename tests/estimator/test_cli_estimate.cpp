@@ -107,6 +107,43 @@ TEST_F(CliEstimate, NanInImuLog) {
   EXPECT_EQ(skipped, 1);
 }
 
+TEST_F(CliEstimate, GnssFixQualityAndHdopColumnsAreRead) {
+  // gnss.csv with the optional GGA columns: fix quality 0 on data line 5, HDOP 40 on line 7, an
+  // empty (NaN) HDOP on line 9 (not logged: the fix is used as it is). Both pipelines drop the
+  // first two, say so, and flag their rows.
+  const fs::path p = dir_ / "sensors/gnss.csv";
+  std::vector<std::string> lines;
+  std::stringstream ss(test::read_file(p));
+  for (std::string l; std::getline(ss, l);)
+    lines.push_back(l);
+  std::string out;
+  int data = 0;
+  for (const std::string& l : lines) {
+    if (l.starts_with("#")) {
+      out += l + "\n";
+    } else if (l.starts_with("t,")) {
+      out += l + ",fix_quality,hdop\n";
+    } else {
+      ++data;
+      out += l + (data == 5   ? ",0,99.9\n"
+                  : data == 7 ? ",1,40\n"
+                  : data == 9 ? ",1,nan\n"
+                              : ",1,0.9\n");
+    }
+  }
+  test::write_file(p, out);
+  for (const char* pipeline : {"paper", "aided"}) {
+    const test::CliResult r =
+        test::run_cli("estimate " + dir_.string() + " --pipeline " + pipeline);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("dropped 1 sample: GNSS fix quality 0"), std::string::npos)
+        << pipeline << r.output;
+    EXPECT_NE(r.output.find("dropped 1 sample: GNSS HDOP outside (0, 10]"), std::string::npos)
+        << pipeline << r.output;
+    EXPECT_EQ(r.output.find("rejected"), std::string::npos) << pipeline << r.output;
+  }
+}
+
 TEST_F(CliEstimate, NanTimeInImuLog) {
   // A NaN time is a malformed file: refused, naming file, line and column.
   const fs::path p = dir_ / "sensors/imu2.csv";

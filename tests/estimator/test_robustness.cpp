@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -212,6 +214,64 @@ TEST(Robustness, ImplausiblePropulsionLatitudeAndHeadingAreDropped) {
     EXPECT_GE(o.rows_with(kQualitySampleDropped, 80.0, 80.1), 1) << to_string(kind);
     EXPECT_GE(o.rows_with(kQualitySampleDropped, 90.0, 90.1), 1) << to_string(kind);
     EXPECT_GE(o.rows_with(kQualitySampleDropped, 95.0, 95.1), 1) << to_string(kind);
+  }
+}
+
+TEST(Robustness, AFixThatIsNoPositionOrHasAHugeHdopIsDropped) {
+  // GGA quality 0 (no fix; the receiver repeats an old, here 11 km wrong, position), quality 6
+  // (dead reckoning) and an HDOP of 50: dropped before any filter sees them, not gated.
+  Probe probe;
+  probe.gnss = [](GnssFix& f, bool&) {
+    f.fix_quality = 1, f.hdop = 0.9;
+    if (std::abs(f.t - 90.0) < 1e-6) f.fix_quality = 0, f.lat_deg += 0.1;
+    if (std::abs(f.t - 91.0) < 1e-6) f.fix_quality = 6;
+    if (std::abs(f.t - 92.0) < 1e-6) f.hdop = 50.0;
+  };
+  for (PipelineKind kind : kBoth) {
+    const Outcome o = run(kind, probe);
+    EXPECT_TRUE(o.finite) << to_string(kind);
+    EXPECT_TRUE(o.said("dropped 1 sample: GNSS fix quality 0 (not a measured position)"))
+        << to_string(kind);
+    EXPECT_TRUE(o.said("dropped 1 sample: GNSS fix quality 6")) << to_string(kind);
+    EXPECT_TRUE(o.said("dropped 1 sample: GNSS HDOP outside (0, 10]")) << to_string(kind);
+    for (double t : {90.0, 91.0, 92.0})
+      EXPECT_GE(o.rows_with(kQualitySampleDropped, t, t + 0.1), 1) << to_string(kind) << " " << t;
+    EXPECT_FALSE(o.said("rejected")) << to_string(kind);
+  }
+}
+
+TEST(Robustness, HdopWidensTheFixesOfAPoorGeometry) {
+  // 100–160 s: a poor geometry, HDOP 8 and the noise eight times the told σ (0.5 m → 4 m per
+  // axis). With the HDOP in the log the fixes are weighted by it; without, they are trusted as
+  // usual. The same noise in both runs (a seeded generator per run).
+  auto degraded = [](bool report_hdop) {
+    Probe probe;
+    auto rng = std::make_shared<std::mt19937_64>(42);
+    probe.gnss = [rng, report_hdop](GnssFix& f, bool&) {
+      const bool poor = f.t >= 100.0 && f.t < 160.0;
+      std::normal_distribution<double> n(0.0, std::sqrt(8.0 * 8.0 - 1.0) * 0.5);
+      const double dn = n(*rng), de = n(*rng), dd = n(*rng);  // drawn on every fix
+      if (report_hdop) f.fix_quality = 1, f.hdop = poor ? 8.0 : 1.0;
+      if (!poor) return;
+      f.lat_deg += dn / 6.3675e6 * kRadToDeg;
+      f.lon_deg += de / (6.3675e6 * std::cos(f.lat_deg * kDegToRad)) * kRadToDeg;
+      f.alt -= dd;
+    };
+    return probe;
+  };
+  for (PipelineKind kind : kBoth) {
+    const Outcome clean = run(kind, Probe{});
+    const Outcome told = run(kind, degraded(true)), blind = run(kind, degraded(false));
+    fmt::print(
+        "{}: surge speed error {:.4f} m/s with HDOP, {:.4f} without, {:.4f} clean; "
+        "largest position error {:.2f} / {:.2f} / {:.2f} m\n",
+        to_string(kind), told.rms_surge_speed, blind.rms_surge_speed, clean.rms_surge_speed,
+        told.max_position_error, blind.max_position_error, clean.max_position_error);
+    EXPECT_TRUE(told.finite && blind.finite) << to_string(kind);
+    // Measured: with the HDOP the surge speed error is 0.12 (paper) and 0.32 (aided) of the
+    // blind run's, the largest position error 0.27 and 0.49 of it: bounds 0.5 and 0.6.
+    EXPECT_LT(told.rms_surge_speed, 0.5 * blind.rms_surge_speed) << to_string(kind);
+    EXPECT_LT(told.max_position_error, 0.6 * blind.max_position_error) << to_string(kind);
   }
 }
 

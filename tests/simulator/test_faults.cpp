@@ -125,6 +125,52 @@ TEST(Faults, GnssSpikeOffsetsOneFix) {
   EXPECT_NE(c, f);
 }
 
+// gnss.csv carries the receiver's fix quality and HDOP. A degraded geometry reports its HDOP
+// and scales the noise by HDOP / gnss_hdop: the same draws, so against the noise-free fixes the
+// error is exactly that factor times the clean run's.
+TEST(Faults, GnssDegradedReportsItsHdopAndScalesTheNoise) {
+  const Runs r("[[faults.gnss_degraded]]\nt = 5\nduration = 4\nhdop = 4.5\n");
+  SimOptions exact = r.options;
+  exact.sensors.noise_free = true;
+  const fs::path nf = test::temp_dir("noise_free");
+  run_simulation(exact, nf);
+  const auto clean = fixes_ned(r.clean, r.options), faulty = fixes_ned(r.faulty, r.options),
+             truth = fixes_ned(nf, r.options);
+  ASSERT_EQ(faulty.size(), 20u);
+  const double k = 4.5 / r.options.sensors.gnss_hdop;  // 5
+  for (const auto& [t, p] : faulty) {
+    const Vec3 n_clean = clean.at(t) - truth.at(t), n_faulty = p - truth.at(t);
+    const double expected = t >= 5.0 && t < 9.0 ? k : 1.0;
+    EXPECT_LT((n_faulty - expected * n_clean).norm(), 1e-6) << "t = " << t;
+  }
+  const std::vector<std::string> q{"t", "fix_quality", "hdop"};
+  for (const auto& row : test::read_csv(r.faulty / rundir::kGnssFile, q)) {
+    EXPECT_EQ(row[1], 1.0) << row[0];
+    EXPECT_EQ(row[2], row[0] >= 5.0 && row[0] < 9.0 ? 4.5 : 0.9) << row[0];
+  }
+  fs::remove_all(nf);
+}
+
+// No fix: rows of fix quality 0 and HDOP 99.9 repeating the last position, as a receiver does.
+TEST(Faults, GnssNoFixRepeatsTheLastPositionWithQualityZero) {
+  const Runs r("[[faults.gnss_no_fix]]\nt = 5\nduration = 4\n");
+  const std::vector<std::string> q{"t", "lat", "lon", "alt", "fix_quality", "hdop"};
+  const Rows c = test::read_csv(r.clean / rundir::kGnssFile, q);
+  const Rows f = test::read_csv(r.faulty / rundir::kGnssFile, q);
+  ASSERT_EQ(f.size(), 20u);
+  for (size_t i = 0; i < f.size(); ++i) {
+    const double t = f[i][0];
+    if (t >= 5.0 && t < 9.0) {
+      EXPECT_EQ(f[i][4], 0.0) << t;
+      EXPECT_EQ(f[i][5], 99.9) << t;
+      for (int j = 1; j <= 3; ++j)
+        EXPECT_EQ(f[i][static_cast<size_t>(j)], c[3][static_cast<size_t>(j)]) << t;  // 4 s's
+    } else {
+      EXPECT_EQ(f[i], c[i]) << t;
+    }
+  }
+}
+
 TEST(Faults, ImuBiasStepIsTheDifferenceInItsWindow) {
   const Runs r(
       "[[faults.imu_bias_step]]\nimu = 2\nt = 5\nduration = 3\naxis = \"y\"\nvalue = 0.5\n");
@@ -257,6 +303,8 @@ TEST(Faults, TruthIsUntouchedRunsAreDeterministicAndFaultsAreNoted) {
       "[[faults.gnss_jump]]\nt = 5\nduration = 4\nnorth = 50\neast = -20\n"
       "[[faults.gnss_outage]]\nt = 12\nduration = 3\n"
       "[[faults.gnss_spike]]\nt = 10\nnorth = 30\n"
+      "[[faults.gnss_degraded]]\nt = 16\nduration = 2\nhdop = 3\n"
+      "[[faults.gnss_no_fix]]\nt = 18\nduration = 1\n"
       "[[faults.imu_bias_step]]\nimu = 2\nt = 4\naxis = \"x\"\nvalue = 0.5\n"
       "[[faults.imu_scale_step]]\nimu = 2\nt = 6\nduration = 2\naxis = \"z\"\nvalue = 0.01\n"
       "[[faults.imu_stuck]]\nimu = 3\nt = 5\nduration = 2\n"
@@ -301,6 +349,8 @@ TEST(Faults, TruthIsUntouchedRunsAreDeterministicAndFaultsAreNoted) {
   has(rundir::kGnssFile, "[[faults.gnss_jump]] t = 5, duration = 4, north = 50, east = -20");
   has(rundir::kGnssFile, "[[faults.gnss_outage]] t = 12, duration = 3");
   has(rundir::kGnssFile, "[[faults.gnss_spike]] t = 10, north = 30, east = 0");
+  has(rundir::kGnssFile, "[[faults.gnss_degraded]] t = 16, duration = 2, hdop = 3");
+  has(rundir::kGnssFile, "[[faults.gnss_no_fix]] t = 18, duration = 1");
   has(imu_file(2), "[[faults.imu_bias_step]] imu = 2, t = 4, axis = \"x\", value = 0.5");
   has(imu_file(2),
       "[[faults.imu_scale_step]] imu = 2, t = 6, duration = 2, axis = \"z\", value = 0.01");
