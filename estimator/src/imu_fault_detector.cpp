@@ -69,6 +69,11 @@ ImuFaultDetector::ImuFaultDetector(std::vector<Vec3> lever_arms_b, std::vector<d
   for (auto& v : last_)
     v.setConstant(std::numeric_limits<double>::quiet_NaN());
   fits_since_.fill(std::numeric_limits<double>::quiet_NaN());
+  normal_by_mask_.resize(size_t{1} << l_.size());
+  // 6N − 9 dof: N ≥ 2 IMUs (2 leave 3 dof); fewer cannot be tested.
+  threshold_.fill(std::numeric_limits<double>::infinity());
+  for (int imus = 2; imus <= kMaxImus; ++imus)
+    threshold_[static_cast<size_t>(imus)] = chi2_quantile_upper(6 * imus - 9, opt_.p_false);
 }
 
 int ImuFaultDetector::count(std::uint32_t mask) const {
@@ -76,7 +81,8 @@ int ImuFaultDetector::count(std::uint32_t mask) const {
 }
 
 double ImuFaultDetector::threshold(int imus) const {
-  return chi2_quantile_upper(6 * imus - 9, opt_.p_false);
+  return imus >= 2 && imus <= kMaxImus ? threshold_[static_cast<size_t>(imus)]
+                                       : std::numeric_limits<double>::infinity();
 }
 
 ImuFaultDetector::Fit ImuFaultDetector::fit(const std::array<Vec6, kMaxImus>& y, std::uint32_t mask,
@@ -84,23 +90,40 @@ ImuFaultDetector::Fit ImuFaultDetector::fit(const std::array<Vec6, kMaxImus>& y,
                                             std::array<Vec6, kMaxImus>* residual) const {
   Fit f;
   if (count(mask) < 3) return f;
-  // Normal equations of the accelerometers in (f_0, α); the gyros' ω is their weighted mean.
-  Mat6 N = Mat6::Zero();
+  // Normal equations of the accelerometers in (f_0, α), A_i = [I, −[l_i]×], so that
+  // A_iᵀ y = (y, l_i × y); the gyros' ω is their weighted mean.
   Vec6 b = Vec6::Zero();
   Vec3 w_sum = Vec3::Zero(), g_sum = Vec3::Zero();
   for (size_t i = 0; i < l_.size(); ++i) {
     if (!(mask & (1u << i))) continue;
-    Eigen::Matrix<double, 3, 6> A;
-    A << Mat3::Identity(), -skew(l_[i]);
-    const double wa = w[i](0);
-    N.noalias() += wa * A.transpose() * A;
-    b.noalias() += wa * A.transpose() * y[i].head<3>();
+    const Vec3 ya = w[i](0) * y[i].head<3>();
+    b.head<3>() += ya;
+    b.tail<3>() += l_[i].cross(ya);
     w_sum += w[i].tail<3>();
     g_sum += w[i].tail<3>().cwiseProduct(y[i].tail<3>());
   }
-  const Eigen::LDLT<Mat6> ldlt(N);
-  if (ldlt.info() != Eigen::Success) return f;
-  const Vec6 x = ldlt.solve(b);
+  auto normal = [&]() {
+    Mat6 N = Mat6::Zero();
+    for (size_t i = 0; i < l_.size(); ++i) {
+      if (!(mask & (1u << i))) continue;
+      Eigen::Matrix<double, 3, 6> A;
+      A << Mat3::Identity(), -skew(l_[i]);
+      N.noalias() += w[i](0) * A.transpose() * A;
+    }
+    return N;
+  };
+  // N depends on the weights and the mask only: with the per-sample weights, factorised once.
+  const Eigen::LDLT<Mat6>* ldlt = nullptr;
+  std::optional<Eigen::LDLT<Mat6>> fresh;
+  if (&w == &w_) {
+    std::optional<Eigen::LDLT<Mat6>>& cached = normal_by_mask_[mask];
+    if (!cached) cached.emplace(normal());
+    ldlt = &*cached;
+  } else {
+    ldlt = &fresh.emplace(normal());
+  }
+  if (ldlt->info() != Eigen::Success) return f;
+  const Vec6 x = ldlt->solve(b);
   const Vec3 omega = g_sum.cwiseQuotient(w_sum);
   for (size_t i = 0; i < l_.size(); ++i) {
     if (!(mask & (1u << i))) continue;
@@ -210,7 +233,8 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
   }
   // The epoch's test: a spike is not used; `persist` epochs in a row exclude.
   std::uint32_t use = in;
-  Fit now = fit(y, in, w_);
+  std::array<Vec6, kMaxImus> r_in{};  // the epoch's residuals over `in` (for the offsets)
+  Fit now = fit(y, in, w_, &r_in);
   if (warm_ >= opt_.epoch_test_after && now.ok && now.chi2 > threshold(count(in))) {
     const auto [k, chi2] = isolate(y, in, w_);
     if (k >= 0 && chi2 <= threshold(count(in) - 1)) {
@@ -264,8 +288,8 @@ ImuFaultDetector::Result ImuFaultDetector::update(double t, double dt,
   }
   // The offsets learn from the residuals of a consistent epoch (a running mean at first).
   if (!res.sample_dropped && now.ok) {
-    std::array<Vec6, kMaxImus> r{};
-    fit(y, use, w_, &r);
+    std::array<Vec6, kMaxImus> r = r_in;
+    if (use != in) fit(y, use, w_, &r);
     const double gain = std::max(dt / opt_.offset_time, dt / std::max(warm_, dt));
     for (size_t k = 0; k < n; ++k)
       if (use & (1u << k)) offset_[k] += gain * r[k];

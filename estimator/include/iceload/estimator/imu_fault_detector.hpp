@@ -17,6 +17,7 @@
 // probability `p_false` per test.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -95,6 +96,10 @@ class ImuFaultDetector {
   std::vector<Vec3> l_;
   std::array<Vec6, kMaxImus> w_;  // weights 1/σ² per channel
   ImuFaultOptions opt_;
+  std::array<double, kMaxImus + 1> threshold_{};  // χ² quantile by IMU count (computed once)
+  // The factorised normal equations of the per-sample weights w_, by IMU mask (they depend on the
+  // lever arms and the mask only): made at a mask's first use.
+  mutable std::vector<std::optional<Eigen::LDLT<Mat6>>> normal_by_mask_;
   std::array<Vec6, kMaxImus> offset_{}, mean_{}, last_{};
   // The readings' own means (offsets not taken off): over the window and over offset_time.
   std::array<Vec6, kMaxImus> window_raw_{}, slow_raw_{};
