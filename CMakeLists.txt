@@ -40,6 +40,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Modules ----------------------------------------------------------------------------------------
 add_subdirectory(rundir)
+add_subdirectory(nmea)
 add_subdirectory(estimator)
 if(ICELOAD_BUILD_SIMULATOR)
   add_subdirectory(simulator)
