@@ -10,6 +10,7 @@
 
 #include "iceload/rundir/error.hpp"
 #include "iceload/rundir/layout.hpp"
+#include "iceload/rundir/utc.hpp"
 
 namespace iceload {
 
@@ -267,7 +268,9 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   summary.pipeline = std::string(pipeline->name());
   summary.dofs = pipeline->estimated_dofs();
   summary.smoothed = request.smooth;
-  const EstimateLayout layout{summary.dofs, pipeline->reports_uncertainty()};
+  const EstimateLayout layout{summary.dofs, pipeline->reports_uncertainty(),
+                              rundir::read_utc_start(run_dir / rundir::kUtcStartFile)
+                                  .value_or(std::numeric_limits<double>::quiet_NaN())};
   const std::vector<std::string> columns = estimate_columns(layout);
   const std::string comment = fmt::format("iceload estimate --pipeline {}{}", pipeline->name(),
                                           request.smooth ? " --smooth" : "");
@@ -336,12 +339,13 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
 }
 
 std::vector<std::string> estimate_columns(const EstimateLayout& layout) {
-  return rundir::estimate_columns(layout.dofs, layout.uncertainty);
+  return rundir::estimate_columns(layout.dofs, layout.uncertainty, !std::isnan(layout.utc_start));
 }
 
 void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<double>& row) {
   row.clear();
   row.push_back(e.t);
+  if (!std::isnan(layout.utc_start)) row.push_back(layout.utc_start + e.t);
   for (const Vec3* v : {&e.p_n, &e.euler, &e.v_b, &e.omega_b, &e.a_b, &e.alpha_b}) {
     row.insert(row.end(), v->data(), v->data() + 3);
   }

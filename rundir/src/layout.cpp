@@ -88,8 +88,10 @@ const std::vector<std::string>& estimate_motion_columns() {
   return c;
 }
 
-std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool uncertainty) {
+std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool uncertainty,
+                                          bool utc) {
   std::vector<std::string> c = estimate_motion_columns();
+  if (utc) c.insert(c.begin() + 1, "utc");
   for (const char* component : kEstimateLoadComponents) {
     for (int i = 0; i < 6; ++i) {
       if (dofs[static_cast<size_t>(i)]) c.push_back(load_column(component, i));

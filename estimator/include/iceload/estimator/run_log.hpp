@@ -3,6 +3,8 @@
 // length. Samples of other streams at time t reach the pipeline before the IMU epoch at t.
 #pragma once
 
+#include <limits>
+
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -88,6 +90,9 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
 struct EstimateLayout {
   std::array<bool, 6> dofs{};
   bool uncertainty = false;
+  // The UTC (Unix s) of t = 0 when the run directory has sensors/utc_start.txt (an imported
+  // ship's log): a `utc` column after `t`. NaN: none.
+  double utc_start = std::numeric_limits<double>::quiet_NaN();
 };
 std::vector<std::string> estimate_columns(const EstimateLayout& layout);
 void estimate_row(const Estimate& e, const EstimateLayout& layout, std::vector<double>& row);

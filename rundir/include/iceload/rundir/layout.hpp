@@ -24,6 +24,8 @@ inline constexpr const char* kWindFile = "sensors/wind.csv";
 inline constexpr const char* kPropulsionFile = "sensors/propulsion.csv";
 // Optional: the speed log (Doppler or electromagnetic), the hull's speed through the water.
 inline constexpr const char* kSpeedLogFile = "sensors/speed_log.csv";
+// The UTC of t = 0 of a run imported from a real ship's logs (rundir/utc.hpp).
+inline constexpr const char* kUtcStartFile = "sensors/utc_start.txt";
 inline constexpr const char* kVesselFile = "vessel.toml";  // what the estimator is told
 // `iceload identify`'s result in a closed loop: the told model fitted to the open water, and the
 // fit's report (iceload/identification/identify.hpp).
@@ -79,7 +81,9 @@ inline constexpr std::array<const char*, 6> kTruthLoadComponents = {
 // estimate.csv: t, the motion with the truth's names, the measured tilt and accelerations, then
 // inertia_*, prop_*, hydro_*, wind_*, ice_* for the estimated DoFs and, with `uncertainty`,
 // ice_sigma_* and nis_gnss, nis_heading, nis_load, imus; last, always, `quality` (a bit field).
-std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool uncertainty);
+// With `utc`, a column `utc` (Unix s: the run's sensors/utc_start.txt plus t) follows `t`.
+std::vector<std::string> estimate_columns(const std::array<bool, 6>& dofs, bool uncertainty,
+                                          bool utc = false);
 inline constexpr std::array<const char*, 5> kEstimateLoadComponents = {"inertia", "prop", "hydro",
                                                                        "wind", "ice"};
 // The motion columns estimate.csv shares with truth/motion.csv (t first), then the estimate's own.
