@@ -190,6 +190,94 @@ struct Stream {
   }
 };
 
+// The median interval of an IMU log's epochs, s.
+double median_period(const ImuLog& log) {
+  std::vector<double> dt;
+  for (size_t i = 1; i < log.rows.size(); i += std::max<size_t>(1, log.rows.size() / 2000))
+    dt.push_back(log.rows[i][0] - log.rows[i - 1][0]);
+  if (dt.empty()) return kNaN;
+  std::nth_element(dt.begin(), dt.begin() + long(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
+
+// Every IMU on IMU 1's epochs. An IMU within sync_tolerance of them is taken as it is; one from a
+// separate logger at the same rate (within 0.1 %) is resampled onto them by linear interpolation
+// of its readings between its two neighbouring epochs (its readings are interval means: the
+// interpolation shifts each mean by the offset, an error of order offset² × the reading's second
+// derivative). IMU 1's epochs that an IMU cannot reach (outside its span, or in a gap of more than
+// 1.5 intervals) are dropped for all. A different rate is refused with both rates and the offset.
+void align_imus(const ImportRequest& rq, std::vector<ImuLog>& imus, ImportSummary& sum) {
+  const ImuLog& ref = imus[0];
+  const double period = median_period(ref);
+  const size_t n = ref.rows.size();
+  std::vector<char> keep(n, 1);
+  std::vector<std::vector<std::array<double, 7>>> aligned(imus.size());
+  aligned[0] = ref.rows;
+  for (size_t k = 1; k < imus.size(); ++k) {
+    const ImuLog& log = imus[k];
+    const double tol = rq.config.imu_sync_tolerance;
+    bool same = log.rows.size() == n;
+    for (size_t i = 0; same && i < n; ++i)
+      same = std::abs(log.rows[i][0] - ref.rows[i][0]) <= tol;
+    if (same) {
+      aligned[k] = log.rows;
+      continue;
+    }
+    const double pk = median_period(log);
+    // the offset: each reference epoch against IMU k's nearest, sampled
+    std::vector<double> offsets;
+    size_t j = 0;
+    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000)) {
+      while (j + 1 < log.rows.size() && log.rows[j + 1][0] <= ref.rows[i][0])
+        ++j;
+      const double before = log.rows[j][0] - ref.rows[i][0];
+      const double after = j + 1 < log.rows.size() ? log.rows[j + 1][0] - ref.rows[i][0] : before;
+      offsets.push_back(std::abs(after) < std::abs(before) ? after : before);
+    }
+    std::nth_element(offsets.begin(), offsets.begin() + long(offsets.size() / 2), offsets.end());
+    const double median = offsets[offsets.size() / 2];
+    if (!(std::abs(pk - period) <= 1e-3 * period)) {
+      throw InputError(fmt::format(
+          "{}: not on {}'s epoch grid and not at its rate ({:.2f} Hz against {:.2f} Hz, median "
+          "offset {:.6f} s): cannot be aligned",
+          rq.imu_files[k].string(), rq.imu_files[0].string(), 1.0 / pk, 1.0 / period, median));
+    }
+    aligned[k].resize(n);
+    j = 0;
+    long dropped = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double t = ref.rows[i][0];
+      while (j + 1 < log.rows.size() && log.rows[j + 1][0] < t)
+        ++j;
+      if (j + 1 >= log.rows.size() || log.rows[j][0] > t ||
+          log.rows[j + 1][0] - log.rows[j][0] > 1.5 * period) {
+        keep[i] = 0;
+        ++dropped;
+        continue;
+      }
+      const auto& a = log.rows[j];
+      const auto& b = log.rows[j + 1];
+      const double w = (t - a[0]) / (b[0] - a[0]);
+      for (size_t c = 0; c < 7; ++c)
+        aligned[k][i][c] = a[c] + w * (b[c] - a[c]);
+    }
+    sum.notes.push_back(fmt::format(
+        "{}: aligned onto {}'s epochs by linear interpolation (median offset {:.6f} s){}",
+        rq.imu_files[k].string(), rq.imu_files[0].string(), median,
+        dropped ? fmt::format("; {} epochs outside its span dropped", dropped) : ""));
+  }
+  for (size_t k = 0; k < imus.size(); ++k) {
+    ImuLog out;
+    for (size_t i = 0; i < n; ++i) {
+      if (!keep[i]) continue;
+      out.rows.push_back(aligned[k][i]);
+      out.rows.back()[0] = ref.rows[i][0];
+    }
+    imus[k] = std::move(out);
+  }
+  if (imus[0].rows.empty()) throw InputError("import nmea: the IMU files share no time span");
+}
+
 double wrap360(double deg) {
   const double w = std::fmod(deg, 360.0);
   return w < 0.0 ? w + 360.0 : w;
@@ -258,24 +346,7 @@ ImportSummary import_nmea(const ImportRequest& rq) {
   std::vector<ImuLog> imus;
   for (const fs::path& f : rq.imu_files)
     imus.push_back(read_imu(f));
-  for (size_t k = 1; k < imus.size(); ++k) {
-    const size_t n = std::min(imus[k].rows.size(), imus[0].rows.size());
-    std::vector<double> offsets;
-    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000))
-      offsets.push_back(imus[k].rows[i][0] - imus[0].rows[i][0]);
-    std::nth_element(offsets.begin(), offsets.begin() + long(offsets.size() / 2), offsets.end());
-    const double median = offsets[offsets.size() / 2];
-    bool same = imus[k].rows.size() == imus[0].rows.size();
-    for (size_t i = 0; same && i < n; ++i)
-      same = std::abs(imus[k].rows[i][0] - imus[0].rows[i][0]) <= rq.config.imu_sync_tolerance;
-    if (!same) {
-      throw InputError(fmt::format(
-          "{}: not on {}'s epoch grid ({} and {} rows, median offset {:.6f} s, tolerance {} s): "
-          "IMUs from separate loggers are not aligned yet",
-          rq.imu_files[k].string(), rq.imu_files[0].string(), imus[k].rows.size(),
-          imus[0].rows.size(), median, rq.config.imu_sync_tolerance));
-    }
-  }
+  align_imus(rq, imus, sum);
 
   // streams in SI, Unix time
   Stream gnss{"gnss"}, heading{"heading"}, wind{"wind"}, prop{"propulsion"}, log{"speed_log"};

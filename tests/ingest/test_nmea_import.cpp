@@ -102,6 +102,22 @@ std::vector<std::string> as_nmea(const fs::path& run, bool stamps) {
   return lines;
 }
 
+// An IMU file as a separate logger writes it: its stamps t' = t0 + (t − t0) · scale + offset.
+fs::path shifted_imu(const fs::path& file, double offset, double scale, const fs::path& out) {
+  const Table t = read_table(file, rundir::imu_columns());
+  CsvWriter w(out, rundir::imu_columns());
+  const double t0 = t.at("t").front();
+  for (size_t i = 0; i < t.rows(); ++i) {
+    std::vector<double> row;
+    for (const std::string& c : rundir::imu_columns())
+      row.push_back(t.at(c)[i]);
+    row[0] = t0 + (row[0] - t0) * scale + offset;
+    w.row(row);
+  }
+  w.commit();
+  return out;
+}
+
 class NmeaImport : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -257,27 +273,15 @@ TEST_F(NmeaImport, BadLogsAreRefusedOrCounted) {
   EXPECT_EQ(s.skipped.at("unknown sentence"), 1);
   EXPECT_EQ(s.skipped.at("status V (invalid)"), 1);
 
-  // refused: IMUs not on one grid, naming the file and the offset; nothing written
-  ImportRequest off = request(true, "off_grid");
-  {
-    const Table t = read_table(imus_[1], rundir::imu_columns());
-    CsvWriter w(original_ / "shifted.csv", rundir::imu_columns());
-    for (size_t i = 0; i < t.rows(); ++i) {
-      std::vector<double> row;
-      for (const std::string& c : rundir::imu_columns())
-        row.push_back(t.at(c)[i]);
-      row[0] += 0.004;
-      w.row(row);
-    }
-    w.commit();
-  }
-  off.imu_files[1] = original_ / "shifted.csv";
+  // refused: an IMU logger at another rate, naming the file, both rates and the offset
+  ImportRequest off = request(true, "off_rate");
+  off.imu_files[1] = shifted_imu(imus_[1], 0.004, 1.01, original_ / "fast.csv");
   try {
     import_nmea(off);
-    ADD_FAILURE() << "an IMU 4 ms off the grid was imported";
+    ADD_FAILURE() << "an IMU at 1 % another rate was imported";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("shifted.csv: not on"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("median offset 0.004000 s"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("fast.csv: not on"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("99.01 Hz against 100.00 Hz"), std::string::npos)
         << e.what();
   }
   EXPECT_FALSE(fs::exists(off.run_dir));
@@ -301,6 +305,34 @@ TEST_F(NmeaImport, BadLogsAreRefusedOrCounted) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no dated sentence"), std::string::npos) << e.what();
   }
+}
+
+// An IMU from a separate logger, its clock 4 ms late: resampled onto IMU 1's epochs (the first,
+// before its first stamp, dropped); the estimate is the original's to 0.1 % (measured: −500.05
+// and −500.09 kN, 0.008 %; the interpolation blends neighbouring samples' noise).
+TEST_F(NmeaImport, ImuFromASeparateLoggerIsAligned) {
+  ImportRequest rq = request(true, "aligned");
+  rq.imu_files[1] = shifted_imu(imus_[1], 0.004, 1.0, original_ / "late.csv");
+  const ImportSummary s = import_nmea(rq);
+  ASSERT_FALSE(s.notes.empty());
+  EXPECT_NE(s.notes.back().find("late.csv: aligned onto"), std::string::npos) << s.notes.back();
+  EXPECT_NE(s.notes.back().find("median offset 0.004000 s); 1 epochs outside its span dropped"),
+            std::string::npos)
+      << s.notes.back();
+  EXPECT_EQ(s.imu_epochs, 5999);
+  for (const char* run : {"", "aligned"})
+    ASSERT_EQ(test::run_cli(fmt::format("estimate -q {}", (original_ / run).string())).status, 0);
+  auto mean_x = [](const fs::path& f) {
+    const Table e = read_table(f, {"t", "ice_X"});
+    double sum = 0.0;
+    for (double x : e.at("ice_X"))
+      sum += x;
+    return sum / double(e.rows());
+  };
+  const double m0 = mean_x(original_ / rundir::kEstimateFile);
+  const double m1 = mean_x(rq.run_dir / rundir::kEstimateFile);
+  fmt::print("mean ice X: original {:.2f} kN, IMU 2 aligned {:.2f} kN\n", m0 / 1e3, m1 / 1e3);
+  EXPECT_NEAR(m1, m0, 0.001 * std::abs(m0));
 }
 
 TEST_F(NmeaImport, CommandLine) {

@@ -5,7 +5,8 @@
 // The time base is the logger stamp where the log has one; otherwise the UTC of GGA/RMC/ZDA/GST
 // with the date of RMC/ZDA, a rollover at midnight when the UTC falls back by more than 12 h, and
 // every untimed sentence (HDT, MWV, RPM, ...) placed between its timed neighbours in proportion
-// to its line. IMU files carry UTC Unix seconds in `t` and must share one epoch grid.
+// to its line. IMU files carry UTC Unix seconds in `t`; one from a separate logger (not on IMU
+// 1's epochs) is resampled onto them when it has IMU 1's rate, refused otherwise.
 #pragma once
 
 #include <filesystem>
