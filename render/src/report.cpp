@@ -633,9 +633,10 @@ std::string comparison_html(const RunData& run) {
 
 // ---- degraded intervals -------------------------------------------------------------------------
 
-// The rows of estimate.csv whose `quality` is not 0, per fault class (QualityLog), and their
-// union as time spans for the plots. Rows closer than two row intervals join one span; a span
-// reaches one row interval past its last row (that row stands for the interval it ends).
+// The rows of estimate.csv whose `quality` is not 0, per fault class (QualityLog: rows within 1 s
+// join one range, as in the end-of-run summary), and their union as time spans for the plots:
+// rows closer than two row intervals join one span; a span reaches one row interval past its
+// last row (that row stands for the interval it ends).
 struct DegradedIntervals {
   bool has_column = false;
   QualityLog log;
@@ -656,7 +657,8 @@ DegradedIntervals degraded_intervals(const Table& e) {
     std::nth_element(dts.begin(), dts.begin() + long(dts.size() / 2), dts.end());
     dt = dts[dts.size() / 2];
   }
-  d.log = QualityLog(2.0 * dt);
+  // the table's ranges as the end-of-run summary joins them (rows within 1 s), or closer rows
+  d.log = QualityLog(std::max(1.0, 2.0 * dt));
   for (size_t i = 0; i < t.size(); ++i) {
     const double q = (*quality)[i];
     const auto bits = std::isfinite(q) && q > 0 ? static_cast<std::uint32_t>(q) : 0u;
