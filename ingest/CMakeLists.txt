@@ -9,7 +9,7 @@ iceload_target_defaults(iceload_ingest)
 target_include_directories(iceload_ingest PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(iceload_ingest PUBLIC iceload::estimator PRIVATE iceload::nmea iceload::rundir fmt::fmt)
+target_link_libraries(iceload_ingest PUBLIC iceload::estimator iceload::nmea PRIVATE iceload::rundir fmt::fmt)
 
 install(TARGETS iceload_ingest EXPORT iceloadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -54,7 +54,7 @@ if(NOT ICELOAD_BUILD_SIMULATOR)
 endif()
 add_executable(iceload ${ICELOAD_CLI_SOURCES})
 iceload_target_defaults(iceload)
-target_link_libraries(iceload PRIVATE iceload::estimator iceload::identification iceload::ingest iceload::render
+target_link_libraries(iceload PRIVATE iceload::estimator iceload::identification iceload::ingest iceload::live iceload::nmea iceload::render
   CLI11::CLI11 fmt::fmt)
 if(ICELOAD_BUILD_SIMULATOR)
   target_link_libraries(iceload PRIVATE iceload::simulator iceload::scenarios)

@@ -22,6 +22,8 @@ iceload_add_test_suite(rundir_tests ${CMAKE_CURRENT_SOURCE_DIR}/rundir iceload::
 iceload_add_test_suite(nmea_tests ${CMAKE_CURRENT_SOURCE_DIR}/nmea iceload::nmea)
 iceload_add_test_suite(ingest_tests ${CMAKE_CURRENT_SOURCE_DIR}/ingest iceload::ingest
   iceload::nmea iceload::rundir iceload::estimator)
+iceload_add_test_suite(live_tests ${CMAKE_CURRENT_SOURCE_DIR}/live iceload::live
+  iceload::ingest iceload::nmea iceload::rundir iceload::estimator)
 iceload_add_test_suite(estimator_tests ${CMAKE_CURRENT_SOURCE_DIR}/estimator iceload::estimator)
 iceload_add_test_suite(identification_tests ${CMAKE_CURRENT_SOURCE_DIR}/identification
   iceload::identification)

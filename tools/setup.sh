@@ -14,6 +14,7 @@ packages=(
   libcairo2-dev            # plots
   libosmesa6-dev           # off-screen GL
   nlohmann-json3-dev       # metrics.json in reports
+  libcpp-httplib-dev       # iceload live: the bridge page (HTTP + server-sent events)
   chromium                 # the report test opens the report headless
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang-format ccache

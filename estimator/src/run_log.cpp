@@ -59,6 +59,40 @@ class RowSpool {
 };
 }  // namespace
 
+GnssFix gnss_fix_of_row(std::span<const double> v, int fix_quality_index, int hdop_index) {
+  GnssFix fix{v[0], v[1], v[2], v[3]};
+  if (fix_quality_index >= 0) {
+    // An empty (NaN) fix quality is not logged; one that is not a GGA indicator (a whole
+    // number 0–9) counts as "no fix".
+    const double q = v[static_cast<size_t>(fix_quality_index)];
+    if (!std::isnan(q))
+      fix.fix_quality = q >= 0.0 && q <= 9.0 && q == std::floor(q) ? static_cast<int>(q) : 0;
+  }
+  if (hdop_index >= 0) fix.hdop = v[static_cast<size_t>(hdop_index)];
+  return fix;
+}
+
+HeadingSample heading_of_row(std::span<const double> v) {
+  return {v[0], v[1] * kDegToRad};
+}
+
+WindSample wind_of_row(std::span<const double> v) {
+  return {v[0], v[1], v[2] * kDegToRad};
+}
+
+PropulsionSample propulsion_of_row(std::span<const double> v) {
+  PropulsionSample p;
+  p.t = v[0];
+  p.state.rpm = {v[1], v[2]};
+  p.state.pd = {v[3], v[4]};
+  p.state.rudder = {v[5] * kDegToRad, v[6] * kDegToRad};
+  return p;
+}
+
+SpeedLogSample speed_log_of_row(std::span<const double> v) {
+  return {v[0], Vec2(v[1], v[2])};
+}
+
 struct RunLog::Streams {
   std::vector<CsvReader> imu;
   CsvReader gnss, heading, wind, prop;
@@ -177,40 +211,23 @@ RunLogStats RunLog::play(Pipeline& pipeline,
       if (log_ok && s.speed_log->time() <= t_min) t_min = s.speed_log->time(), which = 4;
       if (which < 0) break;
       if (which == 0) {
-        const auto v = s.gnss.values();
-        GnssFix fix{v[0], v[1], v[2], v[3]};
-        if (s.gnss_fix_quality >= 0) {
-          // An empty (NaN) fix quality is not logged; one that is not a GGA indicator (a whole
-          // number 0–9) counts as "no fix".
-          const double q = v[static_cast<size_t>(s.gnss_fix_quality)];
-          if (!std::isnan(q))
-            fix.fix_quality = q >= 0.0 && q <= 9.0 && q == std::floor(q) ? static_cast<int>(q) : 0;
-        }
-        if (s.gnss_hdop >= 0) fix.hdop = v[static_cast<size_t>(s.gnss_hdop)];
-        pipeline.on_gnss(fix);
+        pipeline.on_gnss(gnss_fix_of_row(s.gnss.values(), s.gnss_fix_quality, s.gnss_hdop));
         ++stats.gnss_fixes;
         gnss_ok = s.gnss.next();
       } else if (which == 1) {
-        pipeline.on_heading({s.heading.value(0), s.heading.value(1) * kDegToRad});
+        pipeline.on_heading(heading_of_row(s.heading.values()));
         ++stats.headings;
         heading_ok = s.heading.next();
       } else if (which == 2) {
-        pipeline.on_wind({s.wind.value(0), s.wind.value(1), s.wind.value(2) * kDegToRad});
+        pipeline.on_wind(wind_of_row(s.wind.values()));
         ++stats.winds;
         wind_ok = s.wind.next();
       } else if (which == 4) {
-        const auto v = s.speed_log->values();
-        pipeline.on_speed_log({v[0], Vec2(v[1], v[2])});
+        pipeline.on_speed_log(speed_log_of_row(s.speed_log->values()));
         ++stats.speed_logs;
         log_ok = s.speed_log->next();
       } else {
-        const auto v = s.prop.values();
-        PropulsionSample p;
-        p.t = v[0];
-        p.state.rpm = {v[1], v[2]};
-        p.state.pd = {v[3], v[4]};
-        p.state.rudder = {v[5] * kDegToRad, v[6] * kDegToRad};
-        pipeline.on_propulsion(p);
+        pipeline.on_propulsion(propulsion_of_row(s.prop.values()));
         ++stats.propulsions;
         prop_ok = s.prop.next();
       }

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "iceload/estimator/toml_reader.hpp"
+#include "iceload/ingest/nav_decoder.hpp"
 #include "iceload/nmea/sentence.hpp"
 #include "iceload/rundir/atomic.hpp"
 #include "iceload/rundir/csv.hpp"
@@ -62,12 +63,8 @@ std::vector<Record> read_logs(const ImportRequest& rq, ImportSummary& sum) {
         ++sum.skipped[std::string(nmea::to_string(l.parsed.drop))];
         continue;
       }
-      const nmea::Sentence& s = *l.parsed.sentence;
-      const auto allowed = rq.config.talkers.find(s.type);
-      if (allowed != rq.config.talkers.end() &&
-          std::find(allowed->second.begin(), allowed->second.end(), s.talker) ==
-              allowed->second.end()) {
-        ++sum.skipped[fmt::format("{} from talker {} (not in [talkers])", s.type, s.talker)];
+      if (!talker_accepted(rq.config, *l.parsed.sentence)) {
+        ++sum.skipped[talker_refused(*l.parsed.sentence)];
         continue;
       }
       out.push_back({f, line_no, l.stamp_unix, std::move(*l.parsed.sentence), kNaN});
@@ -164,7 +161,7 @@ ImuLog read_imu(const fs::path& file) {
   return log;
 }
 
-// A stream's sample: written when later than its stream's last (else counted out of order).
+// A stream's rows: a row is kept when later than the stream's last (else counted out of order).
 struct Stream {
   explicit Stream(std::string n) : name(std::move(n)) {}
   std::string name;
@@ -179,8 +176,6 @@ struct Stream {
     rows.push_back(std::move(row));
     return true;
   }
-  // A row made of several sentences of one time (RPM of each shaft): the last row of that time
-  // is replaced, not repeated.
   bool set(std::vector<double> row, ImportSummary& sum) {
     if (!rows.empty() && row[0] == last) {
       rows.back() = std::move(row);
@@ -188,6 +183,30 @@ struct Stream {
     }
     return add(std::move(row), sum);
   }
+};
+
+// The five streams, as the decoder's sink.
+struct Streams final : NavSink {
+  explicit Streams(ImportSummary& s) : sum(s) {}
+  ImportSummary& sum;
+  Stream gnss{"gnss"}, heading{"heading"}, wind{"wind"}, prop{"propulsion"}, log{"speed_log"};
+  Stream& of(NavStream s) {
+    switch (s) {
+      case NavStream::gnss:
+        return gnss;
+      case NavStream::heading:
+        return heading;
+      case NavStream::wind:
+        return wind;
+      case NavStream::propulsion:
+        return prop;
+      case NavStream::speed_log:
+        break;
+    }
+    return log;
+  }
+  bool add(NavStream s, std::vector<double> row) override { return of(s).add(std::move(row), sum); }
+  bool set(NavStream s, std::vector<double> row) override { return of(s).set(std::move(row), sum); }
 };
 
 // The median interval of an IMU log's epochs, s.
@@ -278,11 +297,6 @@ void align_imus(const ImportRequest& rq, std::vector<ImuLog>& imus, ImportSummar
   if (imus[0].rows.empty()) throw InputError("import nmea: the IMU files share no time span");
 }
 
-double wrap360(double deg) {
-  const double w = std::fmod(deg, 360.0);
-  return w < 0.0 ? w + 360.0 : w;
-}
-
 }  // namespace
 
 ImportConfig parse_import_config(const fs::path& file) {
@@ -348,78 +362,21 @@ ImportSummary import_nmea(const ImportRequest& rq) {
     imus.push_back(read_imu(f));
   align_imus(rq, imus, sum);
 
-  // streams in SI, Unix time
-  Stream gnss{"gnss"}, heading{"heading"}, wind{"wind"}, prop{"propulsion"}, log{"speed_log"};
-  double rpm_stbd = kNaN, rpm_port = kNaN, pd_stbd = kNaN, pd_port = kNaN;
-  double rudder_stbd = kNaN, rudder_port = kNaN;
+  // streams in the run directory's units, Unix time
   const bool any_rsa = std::any_of(recs.begin(), recs.end(), [](const Record& r) {
     return std::holds_alternative<nmea::Rsa>(r.sentence.data);
   });
-  if (!any_rsa) {
-    rudder_stbd = rudder_port = 0.0;
-    sum.notes.push_back("no RSA sentence: the rudders are written as 0°");
-  }
-  for (const Record& r : recs) {
-    const double t = r.t_unix;
-    const std::string& type = r.sentence.type;
-    bool used = true;
-    if (const auto* g = std::get_if<nmea::Gga>(&r.sentence.data)) {
-      used = gnss.add({t, g->lat_deg, g->lon_deg, g->alt_ellipsoid(), double(g->quality), g->hdop},
-                      sum);
-    } else if (const auto* h = std::get_if<nmea::Heading>(&r.sentence.data)) {
-      used = heading.add({t, wrap360(h->heading_deg)}, sum);
-    } else if (const auto* w = std::get_if<nmea::Mwv>(&r.sentence.data)) {
-      if (!w->relative) {
-        ++sum.skipped["MWV theoretical (T), not relative"];
-        continue;
-      }
-      used = wind.add({t, w->speed, w->angle_deg}, sum);
-    } else if (const auto* p = std::get_if<nmea::Rpm>(&r.sentence.data)) {
-      if (p->source != 'S' && p->source != 0) {
-        ++sum.skipped["RPM of an engine (E), not a shaft"];
-        continue;
-      }
-      const bool stbd = p->number == rq.config.shaft_starboard,
-                 port = p->number == rq.config.shaft_port;
-      if (!stbd && !port) {
-        ++sum.skipped[fmt::format("RPM of shaft {} (not in [shafts])", p->number)];
-        continue;
-      }
-      // NMEA: negative rpm turns counter-clockwise; ahead is clockwise for a right-handed screw
-      const double sign =
-          (stbd ? rq.config.starboard_right_handed : rq.config.port_right_handed) ? 1.0 : -1.0;
-      (stbd ? rpm_stbd : rpm_port) = sign * p->rpm;
-      (stbd ? pd_stbd : pd_port) = p->pitch_pct / 100.0 * rq.config.max_pitch_ratio;
-      if (std::isnan(rpm_stbd) || std::isnan(rpm_port) || std::isnan(rudder_stbd)) {
-        ++sum.sentences[type];
-        continue;  // a row once both shafts and the rudder are known
-      }
-      used = prop.set({t, rpm_port, rpm_stbd, pd_port, pd_stbd, rudder_port, rudder_stbd}, sum);
-    } else if (const auto* a = std::get_if<nmea::Rsa>(&r.sentence.data)) {
-      // a single rudder (port empty) is both
-      rudder_stbd = a->starboard * rq.config.rudder_scale;
-      rudder_port = std::isnan(a->port) ? rudder_stbd : a->port * rq.config.rudder_scale;
-    } else if (const auto* v = std::get_if<nmea::Vbw>(&r.sentence.data)) {
-      if (!vessel.speed_log.present) {
-        ++sum.skipped["VBW (vessel.toml has no [speed_log])"];
-        continue;
-      }
-      if (std::isnan(v->water_longitudinal)) {
-        ++sum.skipped["VBW without water speeds"];
-        continue;
-      }
-      used = log.add(
-          {t, v->water_longitudinal, std::isnan(v->water_transverse) ? 0.0 : v->water_transverse},
-          sum);
-    } else if (std::holds_alternative<nmea::Rmc>(r.sentence.data) ||
-               std::holds_alternative<nmea::Zda>(r.sentence.data)) {
-      // the time base's; positions come from GGA
-    } else {
-      ++sum.skipped[fmt::format("{} (read, not used by a run directory yet)", type)];
-      continue;
-    }
-    if (used) ++sum.sentences[type];
-  }
+  if (!any_rsa) sum.notes.push_back("no RSA sentence: the rudders are written as 0°");
+  NavDecoder decoder(rq.config, vessel.speed_log.present, !any_rsa);
+  Streams streams(sum);
+  for (const Record& r : recs)
+    decoder.add(r.t_unix, r.sentence, streams);
+  for (const auto& [k, n] : decoder.used)
+    sum.sentences[k] += n;
+  for (const auto& [k, n] : decoder.skipped)
+    sum.skipped[k] += n;
+  const Stream &gnss = streams.gnss, &heading = streams.heading, &wind = streams.wind,
+               &prop = streams.prop, &log = streams.log;
   if (gnss.rows.empty())
     throw InputError(fmt::format("{}: no GGA fix", rq.nmea_logs.front().string()));
   if (heading.rows.empty())

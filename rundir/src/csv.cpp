@@ -254,6 +254,10 @@ void CsvWriter::row(std::span<const double> values) {
   std::fwrite(buffer_.data(), 1, buffer_.size(), file_.stream());
 }
 
+void CsvWriter::flush() {
+  std::fflush(file_.stream());
+}
+
 void CsvWriter::commit() {
   file_.commit();
 }

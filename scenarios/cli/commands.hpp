@@ -12,6 +12,8 @@ void add_calibrate_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_identify_command(CLI::App& app);
 void add_import_command(CLI::App& app);
+void add_live_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
 #ifdef ICELOAD_HAVE_SIMULATOR
 void add_simulate_command(CLI::App& app);
 void add_run_command(CLI::App& app);

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   iceload::cli::add_report_command(app);
   iceload::cli::add_identify_command(app);
   iceload::cli::add_import_command(app);
+  iceload::cli::add_live_command(app);
+  iceload::cli::add_replay_command(app);
 #ifdef ICELOAD_HAVE_SIMULATOR
   iceload::cli::add_simulate_command(app);
   iceload::cli::add_run_command(app);

@@ -9,12 +9,22 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "iceload/estimator/pipeline.hpp"
 #include "iceload/rundir/csv.hpp"
 
 namespace iceload {
+
+// One row of a run directory's stream, in its file's columns and units (t first), as the
+// pipelines' sample: the one conversion, shared by the offline replay and `iceload live`. For
+// gnss.csv, the value index of its optional fix_quality and hdop columns (−1: absent).
+GnssFix gnss_fix_of_row(std::span<const double> v, int fix_quality_index, int hdop_index);
+HeadingSample heading_of_row(std::span<const double> v);
+WindSample wind_of_row(std::span<const double> v);
+PropulsionSample propulsion_of_row(std::span<const double> v);
+SpeedLogSample speed_log_of_row(std::span<const double> v);
 
 struct RunLogOptions {
   double imu_sync_tolerance = 1.0e-3;  // s: the k-th rows of all IMU files must agree this well

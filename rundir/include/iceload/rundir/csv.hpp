@@ -79,6 +79,7 @@ class CsvWriter {
   CsvWriter& operator=(const CsvWriter&) = delete;
 
   void row(std::span<const double> values);
+  void flush();  // the rows so far onto the temporary (a live run's reader may follow it)
   void commit();
   size_t columns() const { return n_columns_; }
 
