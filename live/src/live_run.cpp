@@ -67,7 +67,9 @@ std::string status_json(const LiveRequest& rq, const LiveStats& st, double uptim
                        c.received, lost, c.late, num(rate),
                        c.last_arrival < 0.0 ? "null" : num(now - c.last_arrival));
   };
-  std::string streams = "\"imu\":" + stream(st.imu, st.imu_lost, rates[0]);
+  // the IMU rate per IMU: samples per second of each
+  const double imus = std::max<double>(1.0, double(rq.vessel.imus.size()));
+  std::string streams = "\"imu\":" + stream(st.imu, st.imu_lost, rates[0] / imus);
   for (int s = 0; s < 5; ++s) {
     if (s == int(ingest::NavStream::speed_log) && !rq.vessel.speed_log.present) continue;
     streams += fmt::format(",\"{}\":{}", ingest::to_string(ingest::NavStream(s)),
@@ -144,7 +146,7 @@ LiveSummary run_live(const LiveRequest& rq) {
     listeners.push_back(std::make_unique<Listener>(e, queue, next_source));
     ports.push_back(listeners.back()->port());
   }
-  if (rq.on_listening) rq.on_listening(ports);
+  if (rq.on_listening) rq.on_listening(ports, bridge ? bridge->port() : -1);
 
   std::vector<InLine> batch;
   double last_line = -1.0, next_status = wall0 + 1.0, rss_at = wall0 + 1.0;

@@ -237,7 +237,11 @@ Data read(std::string_view type, const Fields& f) {
     if (z.date.day < 1 || z.date.day > 31) f.fail(2, "not a day");
     if (z.date.month < 1 || z.date.month > 12) f.fail(3, "not a month");
     if (z.date.year < 1980 || z.date.year > 9999) f.fail(4, "not a year");
+    // the local zone: hours 00 to ±13, minutes 00–59 (a number beyond an int is no zone, and
+    // converting it would be undefined)
     const double zh = f.number(5), zm = f.number(6);
+    if (!std::isnan(zh) && !(std::abs(zh) <= 13.0)) f.fail(5, "not a zone's hours (0 to ±13)");
+    if (!std::isnan(zm) && !(zm >= 0.0 && zm < 60.0)) f.fail(6, "not a zone's minutes (0–59)");
     z.zone_hours = std::isnan(zh) ? 0 : static_cast<int>(zh);
     z.zone_minutes = std::isnan(zm) ? 0 : static_cast<int>(zm);
     return z;

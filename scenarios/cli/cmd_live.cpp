@@ -91,9 +91,10 @@ void add_live_command(CLI::App& app) {
     }
     rq.idle_exit = a->idle_exit;
     rq.duration = a->duration;
-    rq.on_listening = [a](const std::vector<int>& ports) {
+    rq.on_listening = [a](const std::vector<int>& ports, int http_port) {
       for (size_t i = 0; i < ports.size(); ++i)
         fmt::print(stderr, "listening: {} (port {})\n", a->listen[i], ports[i]);
+      if (http_port >= 0) fmt::print(stderr, "bridge page: http://{}:{}/\n", a->bind, http_port);
     };
     if (!a->quiet) rq.on_progress = [](const std::string& l) { fmt::print(stderr, "{}\n", l); };
     const live::LiveSummary s = live::run_live(rq);

@@ -47,7 +47,7 @@ Played play(const std::string& scheme, PipelineKind pipeline, const fs::path& cs
   rq.idle_exit = 0.5;
   rq.stop_on_signal = false;
   std::promise<int> port;
-  rq.on_listening = [&](const std::vector<int>& ports) { port.set_value(ports.at(0)); };
+  rq.on_listening = [&](const std::vector<int>& ports, int) { port.set_value(ports.at(0)); };
   Played out;
   std::thread live([&] { out.live = run_live(rq); });
   const int p = port.get_future().get();

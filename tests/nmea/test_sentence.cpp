@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "iceload/nmea/format.hpp"
 #include "iceload/nmea/sentence.hpp"
 
 namespace iceload::nmea {
@@ -96,6 +97,15 @@ TEST(Nmea, GstZdaExamples) {
   EXPECT_EQ(z.date.year, 2002);
   // 2002-07-04 20:15:30 UTC = 1025813730 s (date -u -d '2002-07-04 20:15:30' +%s)
   EXPECT_DOUBLE_EQ(unix_time(z.date, z.utc), 1025813730.0);
+  // the local zone within ±13 h and 0–59 min (the live fuzz target found a zone of 1e20 minutes
+  // converted to int: undefined behaviour)
+  const Zda local = read<Zda>(with_checksum("GPZDA,201530.00,04,07,2002,-05,30"));
+  EXPECT_EQ(local.zone_hours, -5);
+  EXPECT_EQ(local.zone_minutes, 30);
+  for (const char* zone : {"00,1e20", "14,00", "-1e300,00", "00,60", "00,-1"})
+    EXPECT_EQ(dropped(with_checksum(std::string("GPZDA,201530.00,04,07,2002,") + zone)),
+              Drop::bad_field)
+        << zone;
 }
 
 TEST(Nmea, HeadingWindPropulsionRudderRateOfTurnSpeedLog) {

@@ -29,8 +29,9 @@ struct LiveRequest {
   double duration = -1.0;      // s of wall time: stop (< 0: never)
   size_t queue_lines = 65536;  // the input queue's bound
   bool stop_on_signal = true;  // SIGINT / SIGTERM end the run cleanly
-  // Called once the listeners are bound, with their ports (for port 0).
-  std::function<void(const std::vector<int>& ports)> on_listening;
+  // Called once the listeners and the page are bound, with their ports (for port 0; the page's
+  // −1 without --http).
+  std::function<void(const std::vector<int>& ports, int http_port)> on_listening;
   // About once a second: one line of progress for the terminal.
   std::function<void(const std::string& line)> on_progress;
 };
