@@ -13,6 +13,7 @@
 #include "iceload/ingest/nmea_import.hpp"
 #include "iceload/live/live_run.hpp"
 #include "iceload/live/replay.hpp"
+#include "iceload/rundir/error.hpp"
 #include "support/cli.hpp"
 
 namespace iceload::live {
@@ -37,20 +38,34 @@ struct Played {
 
 // `iceload live` on a free port, `iceload replay` into it; the replay recorded in `record`.
 Played play(const std::string& scheme, PipelineKind pipeline, const fs::path& csv,
-            const fs::path& record, ReplayOptions options) {
+            const fs::path& record, ReplayOptions options, const std::string& host = "127.0.0.1") {
   const VesselParams vessel = parse_vessel_toml(kExample / "vessel.toml");
   LiveRequest rq;
-  rq.listen = {parse_endpoint(scheme + "://127.0.0.1:0", "--listen")};
+  rq.listen = {parse_endpoint(scheme + "://" + host + ":0", "--listen")};
   rq.vessel = vessel;
   rq.pipeline = pipeline;
   rq.csv_out = csv;
   rq.idle_exit = 0.5;
+  rq.duration = 60.0;  // the bound should the replay fail before a line is sent
   rq.stop_on_signal = false;
   std::promise<int> port;
   rq.on_listening = [&](const std::vector<int>& ports, int) { port.set_value(ports.at(0)); };
   Played out;
-  std::thread live([&] { out.live = run_live(rq); });
-  const int p = port.get_future().get();
+  std::thread live([&] {
+    try {
+      out.live = run_live(rq);
+    } catch (...) {
+      port.set_exception(std::current_exception());  // before listening: the caller rethrows
+    }
+  });
+  std::future<int> listening = port.get_future();
+  int p = 0;
+  try {
+    p = listening.get();
+  } catch (...) {
+    live.join();
+    throw;
+  }
   options.record_dir = record;
   out.replay =
       replay_run(kExample, vessel,
@@ -119,6 +134,22 @@ TEST_P(LiveEqualsOffline, OverUdpInTimeAtTwentyTimesRealTime) {
   ASSERT_EQ(live.size(), off.size());
   for (size_t i = 0; i < live.size(); ++i)
     ASSERT_EQ(live[i], off[i]) << "row " << i;
+}
+
+TEST(LiveMulticast, AGroupIsJoinedAndHeard) {
+  const fs::path dir = test::fresh_dir("multicast");
+  ReplayOptions o;
+  o.speed = 20.0;
+  o.duration = 3.0;
+  Played p;
+  try {
+    p = play("udp", PipelineKind::paper, dir / "live.csv", dir / "record", o, "239.255.42.99");
+  } catch (const InputError& e) {
+    GTEST_SKIP() << "no multicast on this machine: " << e.what();
+  }
+  EXPECT_EQ(p.replay.dropped, 0);
+  EXPECT_EQ(p.live.stats.imu.received + p.live.stats.imu_lost, p.replay.imu_lines);
+  EXPECT_GT(p.live.stats.estimates, 100);
 }
 
 INSTANTIATE_TEST_SUITE_P(Pipelines, LiveEqualsOffline,
