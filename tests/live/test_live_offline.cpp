@@ -13,7 +13,9 @@
 #include "iceload/ingest/nmea_import.hpp"
 #include "iceload/live/live_run.hpp"
 #include "iceload/live/replay.hpp"
+#include "iceload/nmea/sentence.hpp"
 #include "iceload/rundir/error.hpp"
+#include "iceload/rundir/table.hpp"
 #include "support/cli.hpp"
 
 namespace iceload::live {
@@ -134,6 +136,75 @@ TEST_P(LiveEqualsOffline, OverUdpInTimeAtTwentyTimesRealTime) {
   ASSERT_EQ(live.size(), off.size());
   for (size_t i = 0; i < live.size(); ++i)
     ASSERT_EQ(live[i], off[i]) << "row " << i;
+}
+
+// The UDP outputs: a $PICEL (and $PICES) pair and a JSON line per estimate, the same numbers as
+// the CSV (JSON: shortest round trip, exact; NMEA: kN to 0.1).
+TEST(LiveOutputs, NmeaAndJsonLinesCarryTheEstimates) {
+  const fs::path dir = test::fresh_dir("outputs");
+  const VesselParams vessel = parse_vessel_toml(kExample / "vessel.toml");
+  LineQueue received(1 << 20);
+  std::atomic<int> sources{1};
+  Listener nmea_in(parse_endpoint("udp://127.0.0.1:0", "test"), received, sources);
+  Listener json_in(parse_endpoint("udp://127.0.0.1:0", "test"), received, sources);
+  LiveRequest rq;
+  rq.listen = {parse_endpoint("tcp://127.0.0.1:0", "--listen")};
+  rq.vessel = vessel;
+  rq.pipeline = PipelineKind::aided;
+  rq.csv_out = dir / "live.csv";
+  rq.nmea_out = parse_endpoint(fmt::format("udp://127.0.0.1:{}", nmea_in.port()), "--nmea-out");
+  rq.json_out = parse_endpoint(fmt::format("udp://127.0.0.1:{}", json_in.port()), "--json-out");
+  rq.idle_exit = 0.5;
+  rq.duration = 60.0;
+  rq.stop_on_signal = false;
+  std::promise<int> port;
+  rq.on_listening = [&](const std::vector<int>& ports, int) { port.set_value(ports.at(0)); };
+  LiveSummary summary;
+  std::thread live([&] { summary = run_live(rq); });
+  ReplayOptions o;
+  o.speed = 20.0;  // in time: the receivers keep up
+  o.duration = 10.0;
+  replay_run(kExample, vessel,
+             parse_endpoint(fmt::format("tcp://127.0.0.1:{}", port.get_future().get()), "--to"), o);
+  live.join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<InLine> lines;
+  received.pop(lines, 1 << 20, Clock::now());
+  std::vector<std::string> picel, pices, json;
+  for (const InLine& l : lines) {
+    const nmea::Parsed p = nmea::parse_sentence(l.text);
+    if (l.text.starts_with("$PICEL")) picel.push_back(l.text);
+    if (l.text.starts_with("$PICES")) pices.push_back(l.text);
+    if (l.text.starts_with("$")) {
+      // a proprietary sentence is well formed (checksum, length) but not one iceload reads
+      EXPECT_EQ(p.drop, nmea::Drop::unknown_sentence) << l.text;
+    }
+    if (l.text.starts_with("{")) json.push_back(l.text);
+    EXPECT_LE(l.text.size(), l.text.starts_with("$") ? size_t(nmea::kMaxLength) : 4096u);
+  }
+  EXPECT_EQ(summary.nmea_out_dropped + summary.json_out_dropped, 0);
+  const rundir::Table csv = rundir::read_table(dir / "live.csv", {"t", "ice_X", "ice_sigma_N"});
+  ASSERT_EQ(csv.rows(), size_t(summary.stats.estimates));
+  ASSERT_EQ(picel.size(), csv.rows());
+  ASSERT_EQ(pices.size(), csv.rows());
+  ASSERT_EQ(json.size(), csv.rows());
+  for (size_t i = 0; i < csv.rows(); i += 37) {
+    // $PICEL,hhmmss.ss,X,Y,K,N,Q*HH
+    std::vector<std::string> f;
+    std::istringstream fields(picel[i].substr(0, picel[i].find('*')));
+    for (std::string x; std::getline(fields, x, ',');)
+      f.push_back(x);
+    ASSERT_EQ(f.size(), 7u) << picel[i];
+    EXPECT_EQ(f[2], fmt::format("{:.1f}", csv.at("ice_X")[i] / 1e3)) << picel[i];
+    EXPECT_NE(pices[i].find(fmt::format(",{:.1f}*", csv.at("ice_sigma_N")[i] / 1e3)),
+              std::string::npos)
+        << pices[i];
+    // the JSON's numbers are the CSV's, bit for bit
+    EXPECT_NE(json[i].find(fmt::format("\"t\":{},", csv.at("t")[i])), std::string::npos);
+    EXPECT_NE(json[i].find(fmt::format("\"ice\":{{\"X\":{},", csv.at("ice_X")[i])),
+              std::string::npos)
+        << json[i];
+  }
 }
 
 TEST(LiveMulticast, AGroupIsJoinedAndHeard) {
