@@ -1,6 +1,7 @@
 # iceload::rundir — the run directory's contract (README, "The run directory"): file names and
 # columns, the CSV reader and writer, the atomic write, metrics.json, the interpolation of its
 # series and the scene recording. Eigen for the scene's types; no other iceload module.
+find_package(Threads REQUIRED)  # the CSV writer's background thread
 file(GLOB ICELOAD_RUNDIR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(iceload_rundir ${ICELOAD_RUNDIR_SOURCES})
 add_library(iceload::rundir ALIAS iceload_rundir)
@@ -11,7 +12,7 @@ target_include_directories(iceload_rundir PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(iceload_rundir
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 
 install(TARGETS iceload_rundir EXPORT iceloadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

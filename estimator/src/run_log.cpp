@@ -94,7 +94,7 @@ SpeedLogSample speed_log_of_row(std::span<const double> v) {
 }
 
 struct RunLog::Streams {
-  std::vector<CsvReader> imu;
+  std::vector<std::unique_ptr<CsvPrefetcher>> imu;  // parsed on their own threads
   CsvReader gnss, heading, wind, prop;
   int gnss_fix_quality = -1, gnss_hdop = -1;  // value index of gnss.csv's optional columns
   std::optional<CsvReader> speed_log;         // when vessel.toml has [speed_log]
@@ -139,7 +139,8 @@ RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
   for (const ImuMount& m : vessel.imus) {
     CsvOptions csv;
     csv.allow_nan = options_.imu_faults;  // the time column must be finite all the same
-    s_->imu.push_back(open(run_dir / m.file, rundir::imu_columns(), csv));
+    s_->imu.push_back(
+        std::make_unique<CsvPrefetcher>(open(run_dir / m.file, rundir::imu_columns(), csv)));
   }
   if (vessel.speed_log.present)
     s_->speed_log.emplace(
@@ -166,7 +167,7 @@ RunLogStats RunLog::play(Pipeline& pipeline,
   // Whether each IMU reader holds a row not yet used.
   std::vector<char> pending(s.imu.size(), 0);
   for (size_t k = 0; k < s.imu.size(); ++k)
-    pending[k] = s.imu[k].next() ? 1 : 0;
+    pending[k] = s.imu[k]->next() ? 1 : 0;
   while (true) {
     // One epoch: the next row of every IMU file, at one time (with faults allowed: the rows
     // within the tolerance of the earliest pending one; the other IMUs have no sample).
@@ -178,15 +179,15 @@ RunLogStats RunLog::play(Pipeline& pipeline,
         any_end = true;
         continue;
       }
-      if (s.imu[k].time() < t) t = s.imu[k].time(), first = k;
+      if (s.imu[k]->time() < t) t = s.imu[k]->time(), first = k;
     }
     if (!options_.imu_faults && any_end) break;
     if (!std::isfinite(t)) break;
     for (size_t k = 0; k < s.imu.size(); ++k) {
-      const CsvReader& r = s.imu[k];
+      const CsvPrefetcher& r = *s.imu[k];
       const bool in_epoch = pending[k] && std::abs(r.time() - t) <= options_.imu_sync_tolerance;
       if (!in_epoch && !options_.imu_faults) {
-        const CsvReader& ref = s.imu[k == 0 ? first : 0];
+        const CsvPrefetcher& ref = *s.imu[k == 0 ? first : 0];
         throw InputError(fmt::format(
             "{}:{}: t = {} but {} has t = {} in the same row; IMU logs must share a clock "
             "(tolerance {} s)",
@@ -240,10 +241,10 @@ RunLogStats RunLog::play(Pipeline& pipeline,
       on_estimate(estimate);
     }
     for (size_t k = 0; k < s.imu.size(); ++k) {
-      if (epoch.valid[k]) pending[k] = s.imu[k].next() ? 1 : 0;
+      if (epoch.valid[k]) pending[k] = s.imu[k]->next() ? 1 : 0;
     }
     if (on_progress && (++rows & 1023) == 0) {
-      const double fraction = s.imu[0].bytes_read() / static_cast<double>(s.imu_bytes);
+      const double fraction = s.imu[0]->bytes_read() / static_cast<double>(s.imu_bytes);
       if (fraction >= next_report) {
         on_progress(fraction);
         next_report = fraction + 0.01;
@@ -297,7 +298,7 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   if (request.smooth) {
     spool.emplace(out.string() + ".causal", columns.size());
   } else {
-    writer.emplace(out, columns, comment);
+    writer.emplace(out, columns, comment, CsvWriterOptions{.background = true});
   }
   std::vector<double> row;
   Vec6 ice_sum = Vec6::Zero();
@@ -326,7 +327,7 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   if (spool) {
     // The pipeline's smoothing pass rewrites the causal rows into the output.
     spool->close();
-    CsvWriter final_writer(out, columns, comment);
+    CsvWriter final_writer(out, columns, comment, CsvWriterOptions{.background = true});
     auto open_causal = [&]() { return spool->reader(); };
     std::array<size_t, 6> ice_column{};
     for (int i = 0; i < 6; ++i) {

@@ -1,10 +1,16 @@
 #include "iceload/rundir/csv.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <thread>
 
 #include "iceload/rundir/error.hpp"
 
@@ -229,8 +235,91 @@ std::vector<std::string> csv_header(std::istream& in, const std::filesystem::pat
   return read_header(in, name.string(), buf, line);
 }
 
+namespace {
+// One row's text: the shortest representation that round-trips (deterministic and lossless),
+// the format compiled (no format string parsed per number). `out` holds 25 chars per value + 1.
+char* format_row(std::span<const double> values, char* out) {
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) *out++ = ',';
+    out = fmt::format_to(out, FMT_COMPILE("{}"), values[i]);
+  }
+  *out++ = '\n';
+  return out;
+}
+}  // namespace
+
+// The writer's thread: blocks of rows (their values and widths) in, their text onto the file.
+struct CsvWriter::Background {
+  struct Block {
+    std::vector<double> values;
+    std::vector<std::uint32_t> widths;
+  };
+  static constexpr size_t kRowsPerBlock = 4096, kBlocksHeld = 4;
+
+  explicit Background(std::FILE* out) : file(out), thread([this] { run(); }) {}
+  ~Background() {
+    {
+      std::lock_guard lock(mutex);
+      stop = true;
+    }
+    changed.notify_all();
+    thread.join();
+  }
+  // Hands the current block over, waiting while kBlocksHeld are queued.
+  void submit() {
+    if (current.widths.empty()) return;
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return queue.size() < kBlocksHeld; });
+    queue.push_back(std::move(current));
+    current = Block{};
+    changed.notify_all();
+  }
+  // Until every block handed over is on the file.
+  void drain() {
+    submit();
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return queue.empty() && !busy; });
+  }
+  void run() {
+    std::string text;
+    while (true) {
+      Block block;
+      {
+        std::unique_lock lock(mutex);
+        changed.wait(lock, [&] { return stop || !queue.empty(); });
+        if (queue.empty()) return;
+        block = std::move(queue.front());
+        queue.pop_front();
+        busy = true;
+      }
+      changed.notify_all();
+      text.resize(block.values.size() * 25 + block.widths.size());
+      char* out = text.data();
+      size_t at = 0;
+      for (const std::uint32_t w : block.widths) {
+        out = format_row(std::span<const double>(block.values.data() + at, w), out);
+        at += w;
+      }
+      std::fwrite(text.data(), 1, static_cast<size_t>(out - text.data()), file);
+      {
+        std::lock_guard lock(mutex);
+        busy = false;
+      }
+      changed.notify_all();
+    }
+  }
+
+  std::FILE* file;
+  Block current;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<Block> queue;
+  bool busy = false, stop = false;
+  std::thread thread;  // last: started once the rest is built
+};
+
 CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,
-                     const std::string& comment)
+                     const std::string& comment, CsvWriterOptions options)
     : file_(file), n_columns_(columns.size()) {
   // each line of the comment a `#` line
   std::string head;
@@ -241,24 +330,34 @@ CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::s
   }
   head += fmt::format("{}\n", fmt::join(columns, ","));
   std::fputs(head.c_str(), file_.stream());
+  if (options.background) background_ = std::make_unique<Background>(file_.stream());
 }
 
+CsvWriter::~CsvWriter() = default;  // the thread joined before the file is closed (and removed)
+
 void CsvWriter::row(std::span<const double> values) {
-  buffer_.clear();
-  for (size_t i = 0; i < values.size(); ++i) {
-    // Shortest representation that round-trips: deterministic and lossless.
-    if (i) buffer_.push_back(',');
-    fmt::format_to(std::back_inserter(buffer_), "{}", values[i]);
+  if (background_) {
+    Background::Block& b = background_->current;
+    b.values.insert(b.values.end(), values.begin(), values.end());
+    b.widths.push_back(static_cast<std::uint32_t>(values.size()));
+    if (b.widths.size() >= Background::kRowsPerBlock) background_->submit();
+    return;
   }
-  buffer_.push_back('\n');
-  std::fwrite(buffer_.data(), 1, buffer_.size(), file_.stream());
+  buffer_.resize(values.size() * 25 + 1);
+  char* out = format_row(values, buffer_.data());
+  std::fwrite(buffer_.data(), 1, static_cast<size_t>(out - buffer_.data()), file_.stream());
 }
 
 void CsvWriter::flush() {
+  if (background_) background_->drain();
   std::fflush(file_.stream());
 }
 
 void CsvWriter::commit() {
+  if (background_) {
+    background_->drain();
+    background_.reset();
+  }
   file_.commit();
 }
 

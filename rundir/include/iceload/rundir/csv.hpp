@@ -64,17 +64,54 @@ class CsvReader {
   std::string line_;
 };
 
+// A CsvReader on a thread of its own, a few blocks of rows ahead of its caller: the same rows in
+// the same order, and an InputError of the reader raised when the caller reaches the row where
+// it arose (so a malformed line stops the caller at the same place as the plain reader). For the
+// large files (the IMUs'), whose parsing then runs beside the caller's work.
+class CsvPrefetcher {
+ public:
+  explicit CsvPrefetcher(CsvReader reader);  // the header already read by the reader
+  ~CsvPrefetcher();
+  CsvPrefetcher(const CsvPrefetcher&) = delete;
+  CsvPrefetcher& operator=(const CsvPrefetcher&) = delete;
+
+  bool next();
+  std::span<const double> values() const;
+  double value(size_t i) const { return values()[i]; }
+  double time() const;
+  int line() const;
+  double bytes_read() const;  // at the end of the block of the row last returned
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  struct Shared;
+  struct Block;
+  std::filesystem::path path_;
+  std::unique_ptr<Shared> shared_;
+  std::unique_ptr<Block> block_;  // the block being read
+  size_t row_ = 0;
+  bool started_ = false;
+};
+
 // The column names of a CSV file's header (InputError when the file cannot be read, has no
 // header or a spreadsheet's quirk in it), and the same from a stream named `name` in messages.
 std::vector<std::string> csv_header(const std::filesystem::path& file);
 std::vector<std::string> csv_header(std::istream& in, const std::filesystem::path& name);
+
+struct CsvWriterOptions {
+  // Format and write the rows on a thread of the writer's own, blocks of rows handed over by
+  // row() (at most a few blocks held: memory stays bounded): the numbers' text, most of the
+  // cost of a large CSV, is then made beside the caller's work. The file is the same.
+  bool background = false;
+};
 
 class CsvWriter {
  public:
   // Writes to `file`.tmp; commit() renames it to `file`. Destroying an uncommitted writer
   // removes the temporary. Each line of `comment` becomes a `#` line before the header.
   CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,
-            const std::string& comment = "");
+            const std::string& comment = "", CsvWriterOptions options = {});
+  ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
@@ -84,9 +121,11 @@ class CsvWriter {
   size_t columns() const { return n_columns_; }
 
  private:
+  struct Background;
   rundir::AtomicFile file_;
   size_t n_columns_ = 0;
   std::string buffer_;
+  std::unique_ptr<Background> background_;
 };
 
 }  // namespace iceload
