@@ -15,7 +15,6 @@ packages=(
   libosmesa6-dev           # off-screen GL
   nlohmann-json3-dev       # metrics.json in reports
   libcpp-httplib-dev       # iceload live: the bridge page (HTTP + server-sent events)
-  libfast-float-dev        # the CSV reader's number parsing
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib  # python/
   chromium                 # the report test opens the report headless
   libgtest-dev libgmock-dev googletest libbenchmark-dev
