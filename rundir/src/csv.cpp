@@ -1,8 +1,8 @@
 #include "iceload/rundir/csv.hpp"
 
-#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -235,13 +235,63 @@ std::vector<std::string> csv_header(std::istream& in, const std::filesystem::pat
   return read_header(in, name.string(), buf, line);
 }
 
+char* format_shortest(double v, char* out) {
+  const auto bits = std::bit_cast<std::uint64_t>(v);
+  if (bits >> 63) *out++ = '-', v = -v;
+  if ((bits & 0x7ff0000000000000ull) == 0x7ff0000000000000ull) {
+    const char* text = (bits & 0x000fffffffffffffull) ? "nan" : "inf";
+    return std::copy(text, text + 3, out);
+  }
+  // the shortest digits that round-trip (Dragonbox, as fmt finds them), then fmt's layout
+  const auto dec = fmt::detail::dragonbox::to_decimal(v);
+  char digits[20];
+  int n = 0;
+  for (std::uint64_t sig = dec.significand; n == 0 || sig != 0; sig /= 10)
+    digits[19 - n++] = static_cast<char>('0' + sig % 10);
+  const char* first = digits + 20 - n;
+  const int exponent = dec.exponent, output_exp = exponent + n - 1;
+  if (output_exp < -4 || output_exp >= 16) {
+    // d[.ddd]e±XX
+    *out++ = first[0];
+    if (n > 1) {
+      *out++ = '.';
+      out = std::copy(first + 1, first + n, out);
+    }
+    *out++ = 'e';
+    int e = output_exp;
+    *out++ = e < 0 ? '-' : '+';
+    if (e < 0) e = -e;
+    if (e >= 100) {
+      if (e >= 1000) *out++ = static_cast<char>('0' + e / 1000);
+      *out++ = static_cast<char>('0' + e / 100 % 10);
+      e %= 100;
+    }
+    *out++ = static_cast<char>('0' + e / 10);
+    *out++ = static_cast<char>('0' + e % 10);
+    return out;
+  }
+  if (exponent >= 0) {  // 1234e5 → 123400000
+    out = std::copy(first, first + n, out);
+    return std::fill_n(out, exponent, '0');
+  }
+  if (exponent + n > 0) {  // 1234e-2 → 12.34
+    out = std::copy(first, first + exponent + n, out);
+    *out++ = '.';
+    return std::copy(first + exponent + n, first + n, out);
+  }
+  // 1234e-6 → 0.001234
+  *out++ = '0';
+  *out++ = '.';
+  out = std::fill_n(out, -(exponent + n), '0');
+  return std::copy(first, first + n, out);
+}
+
 namespace {
-// One row's text: the shortest representation that round-trips (deterministic and lossless),
-// the format compiled (no format string parsed per number). `out` holds 25 chars per value + 1.
+// One row's text. `out` holds 25 chars per value + 1.
 char* format_row(std::span<const double> values, char* out) {
   for (size_t i = 0; i < values.size(); ++i) {
     if (i) *out++ = ',';
-    out = fmt::format_to(out, FMT_COMPILE("{}"), values[i]);
+    out = format_shortest(values[i], out);
   }
   *out++ = '\n';
   return out;

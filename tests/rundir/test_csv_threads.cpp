@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -86,6 +87,44 @@ TEST(CsvThreads, PrefetcherStopsCleanlyWhenLeftEarly) {
   CsvPrefetcher ahead(CsvReader(file, {"t"}));
   ASSERT_TRUE(ahead.next());
   // destroyed with blocks held and the thread waiting for room: joins at once
+}
+
+TEST(CsvThreads, NumbersAreWrittenAsFmtWritesThem) {
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.0,
+                                0.1,
+                                0.0001,
+                                0.00001,
+                                1e15,
+                                1e16,
+                                9.5e15,
+                                123456789012345680.0,
+                                5e-324,
+                                2.2250738585072014e-308,
+                                1.7976931348623157e308,
+                                0.3,
+                                2.0 / 3.0,
+                                100000.0,
+                                1e100,
+                                1e-100,
+                                std::numeric_limits<double>::quiet_NaN(),
+                                -std::numeric_limits<double>::quiet_NaN(),
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity()};
+  for (int e = -330; e <= 310; ++e)
+    values.push_back(std::pow(10.0, e));
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 2000000; ++i) {
+    values.push_back(std::bit_cast<double>(rng()));  // every exponent and payload
+    values.push_back(std::ldexp(double(rng() >> 11), -int(rng() % 80)));  // logged magnitudes
+  }
+  char buf[32];
+  for (const double v : values) {
+    const std::string mine(buf, format_shortest(v, buf));
+    ASSERT_EQ(mine, fmt::format("{}", v)) << std::bit_cast<std::uint64_t>(v);
+  }
 }
 
 TEST(CsvThreads, BackgroundWriterWritesThePlainWritersBytes) {

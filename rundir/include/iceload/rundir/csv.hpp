@@ -98,6 +98,12 @@ class CsvPrefetcher {
 std::vector<std::string> csv_header(const std::filesystem::path& file);
 std::vector<std::string> csv_header(std::istream& in, const std::filesystem::path& name);
 
+// The text CsvWriter writes for a number: the shortest digits that read back to the same double,
+// laid out as fmt's "{}" (fixed for exponents in [−4, 16), else d.ddde±XX; "nan", "inf"): at most
+// 24 characters at `out`; returns their end. fmt's own formatting, without its general machinery
+// (a third of the cost of a large CSV): the same text (tests/rundir/test_csv_threads.cpp).
+char* format_shortest(double v, char* out);
+
 struct CsvWriterOptions {
   // Format and write the rows on a thread of the writer's own, blocks of rows handed over by
   // row() (at most a few blocks held: memory stays bounded): the numbers' text, most of the
