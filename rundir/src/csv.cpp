@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <charconv>
@@ -245,10 +246,9 @@ char* format_shortest(double v, char* out) {
   // the shortest digits that round-trip (Dragonbox, as fmt finds them), then fmt's layout
   const auto dec = fmt::detail::dragonbox::to_decimal(v);
   char digits[20];
-  int n = 0;
-  for (std::uint64_t sig = dec.significand; n == 0 || sig != 0; sig /= 10)
-    digits[19 - n++] = static_cast<char>('0' + sig % 10);
-  const char* first = digits + 20 - n;
+  const int n = fmt::detail::count_digits(dec.significand);
+  fmt::detail::format_decimal(digits, dec.significand, n);  // two digits per division
+  const char* first = digits;
   const int exponent = dec.exponent, output_exp = exponent + n - 1;
   if (output_exp < -4 || output_exp >= 16) {
     // d[.ddd]e±XX
@@ -286,17 +286,33 @@ char* format_shortest(double v, char* out) {
   return std::copy(first, first + n, out);
 }
 
-namespace {
-// One row's text. `out` holds 25 chars per value + 1.
-char* format_row(std::span<const double> values, char* out) {
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i) *out++ = ',';
-    out = format_shortest(values[i], out);
+// Rows' text, column by column: a value equal (bit for bit) to the one above it in its column
+// is copied as the text made for it (a quarter of an estimate's values are: flags, counts, the
+// IMUs used, values that hold between updates). `out` holds 25 chars per value + 1.
+struct CsvWriter::RowFormatter {
+  std::vector<std::uint64_t> bits;
+  std::vector<std::array<char, 24>> text;
+  std::vector<std::uint8_t> length;
+  char* format(std::span<const double> values, char* out) {
+    if (bits.size() < values.size()) {
+      bits.resize(values.size(), 0x7ff8dead0000beefull);  // a NaN no value has
+      text.resize(values.size());
+      length.resize(values.size(), 0);
+    }
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (i) *out++ = ',';
+      const auto b = std::bit_cast<std::uint64_t>(values[i]);
+      if (b != bits[i] || length[i] == 0) {
+        char* end = format_shortest(values[i], text[i].data());
+        length[i] = static_cast<std::uint8_t>(end - text[i].data());
+        bits[i] = b;
+      }
+      out = std::copy_n(text[i].data(), length[i], out);
+    }
+    *out++ = '\n';
+    return out;
   }
-  *out++ = '\n';
-  return out;
-}
-}  // namespace
+};
 
 // The writer's thread: blocks of rows (their values and widths) in, their text onto the file.
 struct CsvWriter::Background {
@@ -347,7 +363,7 @@ struct CsvWriter::Background {
       char* out = text.data();
       size_t at = 0;
       for (const std::uint32_t w : block.widths) {
-        out = format_row(std::span<const double>(block.values.data() + at, w), out);
+        out = formatter.format(std::span<const double>(block.values.data() + at, w), out);
         at += w;
       }
       std::fwrite(text.data(), 1, static_cast<size_t>(out - text.data()), file);
@@ -360,6 +376,7 @@ struct CsvWriter::Background {
   }
 
   std::FILE* file;
+  RowFormatter formatter;
   Block current;
   std::mutex mutex;
   std::condition_variable changed;
@@ -370,7 +387,7 @@ struct CsvWriter::Background {
 
 CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,
                      const std::string& comment, CsvWriterOptions options)
-    : file_(file), n_columns_(columns.size()) {
+    : file_(file), n_columns_(columns.size()), formatter_(std::make_unique<RowFormatter>()) {
   // each line of the comment a `#` line
   std::string head;
   for (size_t from = 0; from < comment.size();) {
@@ -394,7 +411,7 @@ void CsvWriter::row(std::span<const double> values) {
     return;
   }
   buffer_.resize(values.size() * 25 + 1);
-  char* out = format_row(values, buffer_.data());
+  char* out = formatter_->format(values, buffer_.data());
   std::fwrite(buffer_.data(), 1, static_cast<size_t>(out - buffer_.data()), file_.stream());
 }
 

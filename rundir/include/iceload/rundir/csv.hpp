@@ -127,10 +127,12 @@ class CsvWriter {
   size_t columns() const { return n_columns_; }
 
  private:
+  struct RowFormatter;
   struct Background;
   rundir::AtomicFile file_;
   size_t n_columns_ = 0;
   std::string buffer_;
+  std::unique_ptr<RowFormatter> formatter_;
   std::unique_ptr<Background> background_;
 };
 
