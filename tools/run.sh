@@ -14,5 +14,7 @@ cd "$root"
 bash tools/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)" >/dev/null
+# the Python package where Debian's /usr/bin/python3 finds it (docs/python.md)
+cmake --install build --component python >/dev/null
 build/scenarios/iceload run scenarios/library/oden_transit.toml -o runs/oden_transit --compare "$@"
 echo "report: $root/runs/oden_transit/report/index.html"

@@ -8,6 +8,8 @@ cd "$root"
 bash tools/setup.sh
 cmake --preset release
 cmake --build --preset release -j "$(nproc)"
+# the Python package where Debian's /usr/bin/python3 finds it (docs/python.md)
+cmake --install build --component python >/dev/null
 ctest --preset release -j 2 --label-exclude long
 
 # The installed package: another CMake project finds it and links iceload::estimator.
@@ -17,3 +19,6 @@ cmake -S tests/install_consumer -B "$prefix/consumer-build" -DCMAKE_PREFIX_PATH=
 cmake --build "$prefix/consumer-build" >/dev/null
 "$prefix/consumer-build/consumer"
 rm -rf "$prefix"
+
+# The installed Python package, imported by Debian's interpreter from anywhere.
+(cd / && /usr/bin/python3 -c "import iceload; print('python: iceload', iceload.__file__)")
