@@ -6,7 +6,7 @@
 # Usage: tools/bench_estimate.sh [RUN_DIR]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-cli=$root/build/scenarios/iceload
+cli=${CLI:-$root/build/scenarios/iceload}
 out=$root/build/bench-estimate
 mkdir -p "$out"
 run=${1:-$out/oden_miz}
