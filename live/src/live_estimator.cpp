@@ -42,10 +42,9 @@ using NavBuffer = std::multimap<std::pair<double, int>, NavRow>;
 
 struct PendingEpoch {
   double t = 0.0;  // IMU 1's t (Unix s), else the first line's
-  bool have_imu1 = false;
   int count = 0;
   std::array<std::optional<ImuSample>, kMaxImus> imu;
-  double first_arrival = 0.0, last_arrival = 0.0;
+  double first_arrival = 0.0;  // wall s: its first line's arrival
 };
 
 struct Source {
@@ -156,8 +155,7 @@ struct LiveEstimator::Impl : ingest::NavSink {
     if (!slot) ++e.count;
     slot = ImuSample{Vec3(line.values[0], line.values[1], line.values[2]),
                      Vec3(line.values[3], line.values[4], line.values[5])};
-    if (k == 0) e.t = line.t, e.have_imu1 = true;
-    e.last_arrival = now;
+    if (k == 0) e.t = line.t;  // IMU 1 sets the epoch's time, as offline
   }
 
   void on_nmea_line(const std::string& text, Source& src) {
@@ -199,12 +197,13 @@ struct LiveEstimator::Impl : ingest::NavSink {
     return true;
   }
 
-  void release_ready(bool timer) {
+  // Releases the held epochs that are ready at `now`, oldest first.
+  void release_ready() {
     while (!epochs.empty()) {
       PendingEpoch& e = epochs.begin()->second;
       const double deadline = e.first_arrival + options.alignment_wait;
       if (sources_past(e.t + options.imu_sync_tolerance)) {
-        release(timer ? now : std::max(e.last_arrival, now));
+        release(now);  // the line (or the moment) that showed nothing earlier can come
       } else if (now >= deadline) {
         release(deadline);
       } else {
@@ -306,19 +305,19 @@ void LiveEstimator::on_line(const InLine& line) {
       m.on_nmea_line(line.text, src);
     }
   }
-  m.release_ready(false);
+  m.release_ready();
 }
 
 void LiveEstimator::on_time(double now) {
   impl_->now = std::max(impl_->now, now);
-  impl_->release_ready(true);
+  impl_->release_ready();
 }
 
 void LiveEstimator::finish() {
   Impl& m = *impl_;
   for (auto& [id, s] : m.sources)
     s.closed = true;
-  m.release_ready(true);
+  m.release_ready();
 }
 
 double LiveEstimator::next_deadline() const {

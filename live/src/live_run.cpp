@@ -201,9 +201,10 @@ LiveSummary run_live(const LiveRequest& rq) {
       rss_at = t + 1.0;
     }
   }
-  // the end: the listeners stopped, what is queued handled, every held epoch released
-  listeners.clear();
+  // the end: the queue closed (a reader waiting on a full queue returns), the listeners
+  // stopped, what is queued handled, every held epoch released
   queue.close();
+  listeners.clear();
   while (true) {
     batch.clear();
     if (!queue.pop(batch, 4096, Clock::now())) break;
