@@ -29,7 +29,7 @@ TEST(Plot, KnownDataIsDrawnWhereTheAxesSay) {
   p.ylabel = "y (m)";
   p.x_range = Range{0.0, 10.0};
   p.y_range = Range{0.0, 1.0};
-  Series flat{"", {0.0, 10.0}, {0.5, 0.5}, {1.0, 0.0, 0.0}, 2.0};
+  Series flat{"", {0.0, 10.0}, {0.5, 0.5}, {1.0, 0.0, 0.0}, 2.0, false, SeriesStyle::line, {}};
   Series ramp;
   ramp.color = {0.0, 0.0, 1.0};
   ramp.width = 2.0;
@@ -78,7 +78,7 @@ TEST(Plot, SpansShadeTheirIntervalsAndLeaveTheAxes) {
   fig.height = 500;
   Panel p;
   p.xlabel = "t (s)";
-  Series data{"", {0.0, 10.0}, {0.0, 1.0}, {0.0, 0.0, 1.0}, 1.0};
+  Series data{"", {0.0, 10.0}, {0.0, 1.0}, {0.0, 0.0, 1.0}, 1.0, false, SeriesStyle::line, {}};
   Series spans;
   spans.x = {2.0, 4.0, 7.0, 7.0};
   spans.color = {1.0, 0.5, 0.0};
