@@ -40,6 +40,11 @@ add_executable(make_example_run support/make_example_run.cpp)
 iceload_target_defaults(make_example_run)
 target_include_directories(make_example_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(make_example_run PRIVATE iceload::estimator)
+# Writes a long synthetic run (the logs-of-days benchmark, tools/bench_long_log.sh).
+add_executable(make_long_run support/make_long_run.cpp)
+iceload_target_defaults(make_long_run)
+target_include_directories(make_long_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(make_long_run PRIVATE iceload::estimator)
 
 if(ICELOAD_BUILD_SIMULATOR)
   iceload_add_test_suite(scenarios_tests ${CMAKE_CURRENT_SOURCE_DIR}/scenarios iceload::scenarios)

@@ -232,25 +232,34 @@ double AidedIns::update_heading(double heading, double dt_back, double gate) {
   return update<1>(r, H, Rm, gate);
 }
 
-std::vector<AidedIns::SmoothedNode> AidedIns::smooth() const {
-  std::vector<SmoothedNode> out(nodes_.size());
+ReversedSpool<AidedIns::SmoothedNode> AidedIns::smooth() const {
+  ReversedSpool<SmoothedNode> out;
   if (nodes_.empty()) return out;
-  out.back().P = nodes_.back().P_filt;
+  // Backward, newest node first; `next` and `after` are node k + 1 and its smoothed value.
+  Node next = nodes_[nodes_.size() - 1];
+  SmoothedNode after;
+  after.t = next.t;
+  after.P = next.P_filt;
+  out.push_front(after);
   for (size_t k = nodes_.size() - 1; k-- > 0;) {
-    const Node& now = nodes_[k];
-    const Node& next = nodes_[k + 1];
+    const Node now = nodes_[k];
+    SmoothedNode s;
+    s.t = now.t;
     const Eigen::LLT<Cov> llt(next.P_pred);
     if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {
       // Gain zero: the node keeps its filtered value and covariance.
-      out[k].P = now.P_filt;
-      out[k].fallback = true;
-      continue;
+      s.P = now.P_filt;
+      s.fallback = true;
+    } else {
+      // C = P_k Φᵀ P⁻¹  ⇔  Cᵀ = P⁻¹ Φ P_k (P symmetric).
+      const Cov C = llt.solve(next.Phi * now.P_filt).transpose();
+      s.error = C * (after.error + next.delta);
+      s.P = now.P_filt + C * (after.P - next.P_pred) * C.transpose();
+      s.P = (0.5 * (s.P + s.P.transpose())).eval();
     }
-    // C = P_k Φᵀ P⁻¹  ⇔  Cᵀ = P⁻¹ Φ P_k (P symmetric).
-    const Cov C = llt.solve(next.Phi * now.P_filt).transpose();
-    out[k].error = C * (out[k + 1].error + next.delta);
-    out[k].P = now.P_filt + C * (out[k + 1].P - next.P_pred) * C.transpose();
-    out[k].P = (0.5 * (out[k].P + out[k].P.transpose())).eval();
+    out.push_front(s);
+    after = s;
+    next = now;
   }
   return out;
 }

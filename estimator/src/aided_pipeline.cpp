@@ -527,11 +527,10 @@ bool AidedPipeline::step_imu(const ImuEpoch& epoch, Estimate& out) {
       model_variance_ = model_variance(out.v_b - R_nb.transpose() * current_n_, omega_b, euler);
       t_model_ = epoch.t;
     }
-    if (keep_history_) {
-      node_jacobians_.resize(static_cast<size_t>(jacobian_node_));
-      node_jacobians_.back() = jacobians_;
-      node_model_variance_.resize(static_cast<size_t>(jacobian_node_));
-      node_model_variance_.back() = model_variance_;
+    if (keep_history_) {  // nodes between two IMU epochs are not referenced by any row
+      while (node_records_.size() < static_cast<size_t>(jacobian_node_))
+        node_records_.push_back(NodeRecord{});
+      node_records_.back() = NodeRecord{jacobians_, model_variance_};
     }
   }
   if (keep_history_) rows_.push_back({jacobian_node_ - 1, Vec4(var(0), var(1), var(3), var(5))});
@@ -564,9 +563,9 @@ void AidedPipeline::keep_history() {
 void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
                            const std::vector<std::string>& columns,
                            const std::function<void(const std::vector<double>&)>& write) {
-  const std::vector<AidedIns::SmoothedNode> nodes = ins_.smooth();
+  const ReversedSpool<AidedIns::SmoothedNode> nodes = ins_.smooth();
   for (size_t k = 0; k < nodes.size(); ++k)
-    if (nodes[k].fallback) health_.record("INS smoother", ins_.nodes()[k].t);
+    if (nodes[k].fallback) health_.record("INS smoother", nodes[k].t);
   auto col = [&](const std::string& name) {
     for (size_t c = 0; c < columns.size(); ++c)
       if (columns[c] == name) return static_cast<int>(c);
@@ -607,8 +606,8 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     double t_prev = 0.0;
     for (size_t i = 0; read(row); ++i) {
       const RowRecord& rec = record(i);
-      const Vec4 correction =
-          node_jacobians_[rec.node].residual() * nodes[static_cast<size_t>(rec.node)].error;
+      const Vec4 correction = node_records_[static_cast<size_t>(rec.node)].jacobians.residual() *
+                              nodes[static_cast<size_t>(rec.node)].error;
       Vec6 r = Vec6::Zero(), var = Vec6::Zero();
       for (int j : est) {
         const int k = kLoadDofs[static_cast<size_t>(j)];
@@ -621,7 +620,7 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
       t_prev = t;
     }
   }
-  const std::vector<LoadFilter::Smoothed> loads = filter.smooth();
+  const ReversedSpool<LoadFilter::Smoothed> loads = filter.smooth();
 
   // Pass 2: every row corrected and written.
   RowReader read = open_causal();
@@ -632,7 +631,8 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     const RowRecord& rec = record(i);
     const AidedIns::SmoothedNode& node = nodes[static_cast<size_t>(rec.node)];
     const AidedIns::ErrorState& e = node.error;
-    const LoadJacobians& J = node_jacobians_[rec.node];
+    const NodeRecord& node_record = node_records_[static_cast<size_t>(rec.node)];
+    const LoadJacobians& J = node_record.jacobians;
     const Vec3 dtheta = e.segment<3>(AidedIns::kTheta);
     const Mat3 R_nb = R_nb_from_euler(vec3_at(row, c_roll));
     const Vec3 v_b = vec3_at(row, c_u);
@@ -658,8 +658,7 @@ void AidedPipeline::smooth(const std::function<RowReader()>& open_causal,
     const Vec4 d_inertia = J.inertia * e, d_prop = J.prop * e, d_hydro = J.hydro * e;
     if (rec.node != slow_node) {  // the INS part of the uncertainty, once per node
       const LoadJacobians::Mat Jr = J.residual();
-      slow = (Jr * node.P * Jr.transpose()).diagonal().cwiseMax(0.0) +
-             node_model_variance_[static_cast<size_t>(rec.node)];
+      slow = (Jr * node.P * Jr.transpose()).diagonal().cwiseMax(0.0) + node_record.model_variance;
       slow_node = rec.node;
     }
     for (int j : est) {

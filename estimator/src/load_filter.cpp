@@ -1,5 +1,6 @@
 #include "iceload/estimator/load_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace iceload {
@@ -71,54 +72,61 @@ Vec6 LoadFilter::sigma() const {
   return v;
 }
 
-std::vector<LoadFilter::Smoothed> LoadFilter::smooth() const {
+ReversedSpool<LoadFilter::Smoothed> LoadFilter::smooth() const {
   const size_t n = dt_history_.size();
-  std::vector<Smoothed> out(n);
+  ReversedSpool<Smoothed> out;
+  if (n == 0) return out;
+  std::array<int, 6> column{};  // index among the estimated DoFs (−1: not estimated)
   int m = 0;
-  for (bool d : dofs_)
-    m += d ? 1 : 0;
-  int j = 0;  // index among the estimated DoFs
+  for (int i = 0; i < 6; ++i)
+    column[i] = dofs_[i] ? m++ : -1;
+  auto filtered = [&](size_t k, int j) {
+    const Record& r = history_[k * m + j];
+    DofState s;
+    s.x = Vec2(r.x0, r.x1);
+    s.P << r.p00, r.p01, r.p01, r.p11;
+    return s;
+  };
+  // Backward, newest epoch first: x_s(k) = x_f(k) + C (x_s(k+1) − x_p(k+1)),
+  // C = P_f(k) Φᵀ P_p(k+1)⁻¹, every DoF on its own.
+  std::array<DofState, 6> next;
+  Smoothed row;
   for (int i = 0; i < 6; ++i) {
-    if (!dofs_[i]) {
-      for (Smoothed& o : out)
-        o.load(i) = o.sigma(i) = o.causal_sigma(i) = std::nan("");
+    if (column[i] < 0) {
+      row.load(i) = row.sigma(i) = row.causal_sigma(i) = std::nan("");
       continue;
     }
-    auto filtered = [&](size_t k) {
-      const Record& r = history_[k * m + j];
-      DofState s;
-      s.x = Vec2(r.x0, r.x1);
-      s.P << r.p00, r.p01, r.p01, r.p11;
-      return s;
-    };
-    // Backward: x_s(k) = x_f(k) + C (x_s(k+1) − x_p(k+1)), C = P_f(k) Φᵀ P_p(k+1)⁻¹.
-    for (size_t k = 0; k < n; ++k)
-      out[k].causal_sigma(i) = std::sqrt(history_[k * m + j].p00);
-    DofState next = filtered(n - 1);
-    out[n - 1].load(i) = next.x(0);
-    out[n - 1].sigma(i) = std::sqrt(next.P(0, 0));
-    for (size_t k = n - 1; k-- > 0;) {
-      const DofState f = filtered(k);
-      const double dt = dt_history_[k + 1], q = history_[(k + 1) * m + j].q;
+    next[i] = filtered(n - 1, column[i]);
+    row.load(i) = next[i].x(0);
+    row.sigma(i) = std::sqrt(next[i].P(0, 0));
+    row.causal_sigma(i) = std::sqrt(next[i].P(0, 0));
+  }
+  out.push_front(row);
+  for (size_t k = n - 1; k-- > 0;) {
+    row.fallback = false;
+    const double dt = dt_history_[k + 1];
+    for (int i = 0; i < 6; ++i) {
+      const int j = column[i];
+      if (j < 0) continue;
+      const DofState f = filtered(k, j);
+      row.causal_sigma(i) = std::sqrt(f.P(0, 0));
+      const double q = history_[(k + 1) * m + j].q;
       const Eigen::Matrix2d Phi = transition(dt);
       const Vec2 x_p = Phi * f.x;
       const Eigen::Matrix2d P_p = Phi * f.P * Phi.transpose() + process_noise(dt, q);
       DofState s = f;  // gain zero where P_p is not positive definite
       if (!(P_p(0, 0) > 0.0 && P_p.determinant() > 0.0 && P_p.allFinite())) {
-        out[k].fallback = true;
-        out[k].load(i) = s.x(0);
-        out[k].sigma(i) = std::sqrt(std::max(0.0, s.P(0, 0)));
-        next = s;
-        continue;
+        row.fallback = true;
+      } else {
+        const Eigen::Matrix2d C = f.P * Phi.transpose() * P_p.inverse();
+        s.x = f.x + C * (next[i].x - x_p);
+        s.P = f.P + C * (next[i].P - P_p) * C.transpose();
       }
-      const Eigen::Matrix2d C = f.P * Phi.transpose() * P_p.inverse();
-      s.x = f.x + C * (next.x - x_p);
-      s.P = f.P + C * (next.P - P_p) * C.transpose();
-      out[k].load(i) = s.x(0);
-      out[k].sigma(i) = std::sqrt(std::max(0.0, s.P(0, 0)));
-      next = s;
+      row.load(i) = s.x(0);
+      row.sigma(i) = std::sqrt(std::max(0.0, s.P(0, 0)));
+      next[i] = s;
     }
-    ++j;
+    out.push_front(row);
   }
   return out;
 }

@@ -94,7 +94,7 @@ TEST(Health, LoadFilterWithZeroNoiseSkipsTheUpdateAndTheSmootherFallsBack) {
   EXPECT_EQ(f.factorisation_failures(), 3);
   EXPECT_EQ(f.load()(0), 1e5);  // the prediction stands (τ̇ = 0), no update
   EXPECT_EQ(f.sigma()(0), 0.0);
-  const std::vector<LoadFilter::Smoothed> s = f.smooth();
+  const ReversedSpool<LoadFilter::Smoothed> s = f.smooth();
   ASSERT_EQ(s.size(), 2u);
   EXPECT_TRUE(s[0].fallback);
   EXPECT_EQ(s[0].load(0), 1e5);  // gain zero: the filtered value

@@ -21,10 +21,9 @@
 #pragma once
 
 #include <Eigen/Geometry>
-#include <deque>
-#include <vector>
 
 #include "iceload/estimator/geometry.hpp"
+#include "iceload/estimator/spool.hpp"
 
 namespace iceload {
 
@@ -71,20 +70,22 @@ class AidedIns {
   void initialize(double t, const Mat3& R_nb, const Vec3& v_n, const Vec3& p_n);
   double time() const { return t_; }
 
-  // Keep every node (≈ 5.5 kB each, one per covariance interval or update time) for smooth().
+  // Keep every node (≈ 5.5 kB each, one per covariance interval or update time; spooled to disk)
+  // for smooth().
   void keep_history(bool keep) { keep_history_ = keep; }
-  const std::deque<Node>& nodes() const { return nodes_; }
+  const Spool<Node>& nodes() const { return nodes_; }
   // Number of nodes so far (counted whether or not they are kept).
   long node_count() const { return node_count_; }
   // The RTS pass (Rauch–Tung–Striebel in error-state form): for every kept node the smoothed
   // error of the filtered nominal state, e_k = C_k (e_{k+1} + δ_{k+1}), C_k = P_k Φᵀ P⁻_{k+1}⁻¹,
   // and its covariance.
   struct SmoothedNode {
+    double t = 0.0;  // the node's
     ErrorState error = ErrorState::Zero();
     Cov P = Cov::Zero();
     bool fallback = false;  // P⁻_{k+1} did not factorise: C_k = 0 (the filtered node kept)
   };
-  std::vector<SmoothedNode> smooth() const;
+  ReversedSpool<SmoothedNode> smooth() const;
   bool initialized() const { return initialized_; }
 
   // One IMU interval of length dt ending now: f_b specific force at CO and ω_b (both means over
@@ -151,7 +152,7 @@ class AidedIns {
   bool keep_history_ = false;
   long node_count_ = 0;
   long failures_ = 0;
-  std::deque<Node> nodes_;  // a deque: no doubling of a large history
+  Spool<Node> nodes_;
   void add_node(const Cov& Phi);
   Vec3 omega_b_ = Vec3::Zero(), a_b_ = Vec3::Zero();
   // Averages over the pending covariance interval.

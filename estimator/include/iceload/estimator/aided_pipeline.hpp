@@ -194,9 +194,13 @@ class AidedPipeline final : public Pipeline {
   std::uint32_t pending_quality_ = 0;
   // History for the smoother.
   bool keep_history_ = false;
-  std::deque<LoadJacobians> node_jacobians_;  // by INS node
-  std::deque<Vec4> node_model_variance_;      // by INS node
-  std::vector<RowRecord> rows_;
+  // By INS node: the load Jacobians and the parameters' variance.
+  struct NodeRecord {
+    LoadJacobians jacobians;
+    Vec4 model_variance = Vec4::Zero();
+  };
+  Spool<NodeRecord> node_records_;
+  Spool<RowRecord> rows_;
 };
 
 }  // namespace iceload

@@ -16,10 +16,9 @@
 #pragma once
 
 #include <array>
-#include <deque>
-#include <vector>
 
 #include "iceload/estimator/geometry.hpp"
+#include "iceload/estimator/spool.hpp"
 
 namespace iceload {
 
@@ -39,7 +38,8 @@ class LoadFilter {
   LoadFilter(double bandwidth_hz, const std::array<bool, 6>& dofs)
       : f_c_(bandwidth_hz), dofs_(dofs) {}
 
-  // Record every epoch for the smoother (memory: 1 + 6 doubles per epoch and estimated DoF).
+  // Record every epoch for the smoother (1 + 6 doubles per epoch and estimated DoF, spooled to
+  // disk: memory stays flat).
   void keep_history(bool keep) { keep_history_ = keep; }
 
   // One epoch dt after the last: residual r and its white-noise variance per DoF. Returns the
@@ -53,8 +53,8 @@ class LoadFilter {
   // DoF updates skipped because S was not positive and finite.
   long factorisation_failures() const { return failures_; }
 
-  // The RTS pass over the kept history, oldest first (one entry per update()).
-  std::vector<Smoothed> smooth() const;
+  // The RTS pass over the kept history, indexed oldest first (one entry per update()).
+  ReversedSpool<Smoothed> smooth() const;
 
  private:
   struct Record {  // one DoF at one epoch: filtered state and the process noise that led to it
@@ -65,8 +65,8 @@ class LoadFilter {
   bool keep_history_ = false, initialized_ = false;
   long epochs_ = 0, failures_ = 0;
   std::array<DofState, 6> s_;
-  std::deque<double> dt_history_;
-  std::deque<Record> history_;  // epoch-major, estimated DoFs only
+  Spool<double> dt_history_;
+  Spool<Record> history_;  // epoch-major, estimated DoFs only
 };
 
 }  // namespace iceload
