@@ -1,14 +1,18 @@
 // Running the `iceload` command from tests: exit status and everything it printed.
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace iceload::test {
 
@@ -29,6 +33,37 @@ inline CliResult run_cli(const std::string& args) {
   ss << in.rdbuf();
   r.output = ss.str();
   std::filesystem::remove(out);
+  return r;
+}
+
+// The command run directly (no shell), its output discarded: exit status and its own peak
+// resident set size (wait4's rusage of that child alone), in bytes.
+struct CliRusage {
+  int status = -1;
+  long max_rss_bytes = 0;
+};
+inline CliRusage run_cli_rusage(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s{ICELOAD_CLI};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  CliRusage r;
+  int raw = 0;
+  struct rusage ru {};
+  if (pid > 0 && ::wait4(pid, &raw, 0, &ru) == pid) {
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.max_rss_bytes = ru.ru_maxrss * 1024L;  // Linux reports kilobytes
+  }
   return r;
 }
 
