@@ -337,7 +337,13 @@ struct CsvWriter::Background {
     std::unique_lock lock(mutex);
     changed.wait(lock, [&] { return queue.size() < kBlocksHeld; });
     queue.push_back(std::move(current));
-    current = Block{};
+    // A written block back, its capacity kept (no reallocation, no fresh pages per block).
+    if (!spare.empty()) {
+      current = std::move(spare.back());
+      spare.pop_back();
+    } else {
+      current = Block{};
+    }
     changed.notify_all();
   }
   // Until every block handed over is on the file.
@@ -367,9 +373,12 @@ struct CsvWriter::Background {
         at += w;
       }
       std::fwrite(text.data(), 1, static_cast<size_t>(out - text.data()), file);
+      block.values.clear();
+      block.widths.clear();
       {
         std::lock_guard lock(mutex);
         busy = false;
+        spare.push_back(std::move(block));
       }
       changed.notify_all();
     }
@@ -381,6 +390,7 @@ struct CsvWriter::Background {
   std::mutex mutex;
   std::condition_variable changed;
   std::deque<Block> queue;
+  std::vector<Block> spare;  // written blocks, emptied, for submit() to reuse
   bool busy = false, stop = false;
   std::thread thread;  // last: started once the rest is built
 };

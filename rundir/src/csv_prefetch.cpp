@@ -3,6 +3,8 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "iceload/rundir/csv.hpp"
 
@@ -34,7 +36,7 @@ struct CsvPrefetcher::Shared {
   // The reader's rows, block by block, until the end, an error or stop.
   void run() {
     while (true) {
-      Block b;
+      Block b = spare_block();
       try {
         while (b.rows < kRowsPerBlock) {
           if (!reader.next()) {
@@ -62,6 +64,24 @@ struct CsvPrefetcher::Shared {
       if (last) return;
     }
   }
+  // A block the caller is done with, emptied, its capacity kept for the next one.
+  void give_back(Block b) {
+    b.rows = 0;
+    b.values.clear();
+    b.times.clear();
+    b.lines.clear();
+    b.error = nullptr;
+    b.end = false;
+    std::lock_guard lock(mutex);
+    spare.push_back(std::move(b));
+  }
+  Block spare_block() {
+    std::lock_guard lock(mutex);
+    if (spare.empty()) return Block{};
+    Block b = std::move(spare.back());
+    spare.pop_back();
+    return b;
+  }
   Block take() {
     std::unique_lock lock(mutex);
     changed.wait(lock, [&] { return !blocks.empty(); });
@@ -75,6 +95,7 @@ struct CsvPrefetcher::Shared {
   std::mutex mutex;
   std::condition_variable changed;
   std::deque<Block> blocks;
+  std::vector<Block> spare;  // blocks read by the caller, for run() to refill
   bool stop = false;
   std::thread thread;  // last: started once the rest is built
 };
@@ -92,7 +113,9 @@ bool CsvPrefetcher::next() {
   while (row_ >= block_->rows) {
     if (block_->error) std::rethrow_exception(block_->error);
     if (block_->end) return false;  // and stays so
-    *block_ = shared_->take();
+    Block next = shared_->take();
+    std::swap(*block_, next);
+    shared_->give_back(std::move(next));
     row_ = 0;
   }
   return true;
