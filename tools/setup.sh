@@ -19,6 +19,7 @@ packages=(
   chromium                 # the report test opens the report headless
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang-format ccache
+  time                     # tools/bench_long_log.sh: peak resident memory (GNU time -v)
   clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer and clang's ASan/UBSan runtimes
   slurm-wlm munge          # tests/slurm/run_slurm_test.sh: sweeps as a Slurm job array
 )

@@ -8,49 +8,11 @@
 #include <charconv>
 #include <cmath>
 
+#include "checking_pipeline.hpp"
 #include "fuzz_support.hpp"
 #include "iceload/live/live_estimator.hpp"
 
-namespace {
-
 using namespace iceload;
-
-class CheckingPipeline : public Pipeline {
- public:
-  PipelineKind kind() const override { return PipelineKind::aided; }
-  std::array<bool, 6> estimated_dofs() const override { return {}; }
-  void on_gnss(const GnssFix& f) override { sample(f.t); }
-  void on_heading(const HeadingSample& s) override { sample(s.t); }
-  void on_wind(const WindSample& s) override { sample(s.t); }
-  void on_propulsion(const PropulsionSample& s) override { sample(s.t); }
-  void on_speed_log(const SpeedLogSample& s) override { sample(s.t); }
-  bool tolerates_imu_faults() const override { return true; }
-  bool on_imu(const ImuEpoch& e, Estimate& out) override {
-    if (!std::isfinite(e.t) || !(e.t > last_epoch_)) fuzz::finding("IMU epochs do not increase");
-    if (pending_sample_ > e.t) fuzz::finding("a sample later than the epoch it precedes");
-    int valid = 0;
-    for (int k = 0; k < e.count; ++k) {
-      if (!e.valid[k]) continue;
-      ++valid;
-      if (!e.imu[k].f_s.allFinite() || !e.imu[k].omega_s.allFinite())
-        fuzz::finding("a non-finite reading of a valid IMU");
-    }
-    if (valid == 0) fuzz::finding("an epoch without an IMU");
-    last_epoch_ = e.t;
-    pending_sample_ = -INFINITY;
-    out.t = e.t;
-    return true;
-  }
-
- private:
-  void sample(double t) {
-    if (!std::isfinite(t) || t <= last_epoch_) fuzz::finding("a sample before its epoch");
-    pending_sample_ = std::max(pending_sample_, t);
-  }
-  double last_epoch_ = -INFINITY, pending_sample_ = -INFINITY;
-};
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text = fuzz::as_text(data, size);
@@ -58,8 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   vessel.imus.resize(2);
   vessel.speed_log.present = true;
   fuzz::refusal_is_fine([&] {
-    live::LiveEstimator est(vessel, std::make_unique<CheckingPipeline>(), live::LiveOptions{},
-                            [](const Estimate&, double) {});
+    live::LiveEstimator est(vessel, std::make_unique<fuzz::CheckingPipeline>(true, true),
+                            live::LiveOptions{}, [](const Estimate&, double) {});
     double wall = 0.0;
     int line_no = 0;
     for (size_t from = 0; from <= text.size();) {
