@@ -475,28 +475,11 @@ TEST(Bridge, HeadlessChromiumShowsTheLiveEstimates) {
   Bridge bridge(options);
   const SyntheticShip ship(bridge);
   const std::string url = "http://127.0.0.1:" + std::to_string(bridge.port()) + "/";
-  const std::vector<std::string> flags{"--headless",
-                                       "--no-sandbox",
-                                       "--disable-gpu",
-                                       "--disable-background-networking",
-                                       "--no-first-run",
-                                       "--hide-scrollbars",
-                                       "--window-size=1400,900",
-                                       "--user-data-dir=" + (dir / "profile").string()};
-
   // The page, its DOM twice a second apart while the events flow, then a screenshot.
   const auto start = Clock::now();
-  DevtoolsChromium browser(chromium, flags);
-  const std::string target =
-      reply_field(browser.call("Target.createTarget", "{\"url\":\"" + url + "\"}"), "targetId");
-  ASSERT_FALSE(target.empty()) << "Chromium did not open the page";
-  const std::string session = reply_field(
-      browser.call("Target.attachToTarget", "{\"targetId\":\"" + target + "\",\"flatten\":true}"),
-      "sessionId");
-  ASSERT_FALSE(session.empty());
-  // the viewport of a 1400×900 screen (the window's is smaller by its frame)
-  browser.call("Emulation.setDeviceMetricsOverride",
-               R"({"width":1400,"height":900,"deviceScaleFactor":1,"mobile":false})", session);
+  DevtoolsChromium browser(chromium, test::headless_flags(dir / "profile"));
+  const std::string session = test::open_page(browser, url);
+  ASSERT_FALSE(session.empty()) << "Chromium did not open the page";
   std::this_thread::sleep_for(2s);
   std::vector<Shown> shown;
   for (const char* name : {"first", "second"}) {

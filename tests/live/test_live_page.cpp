@@ -60,14 +60,6 @@ TEST(LivePage, UpdatesWhileAReplayRuns) {
     replay_run(run, vessel, parse_endpoint(fmt::format("tcp://127.0.0.1:{}", p), "--to"), o);
   });
 
-  const std::vector<std::string> flags{"--headless",
-                                       "--no-sandbox",
-                                       "--disable-gpu",
-                                       "--disable-background-networking",
-                                       "--no-first-run",
-                                       "--hide-scrollbars",
-                                       "--window-size=1400,900",
-                                       "--user-data-dir=" + (dir / "profile").string()};
   struct Shown {
     long estimates = 0;
     double t = 0.0;
@@ -76,16 +68,9 @@ TEST(LivePage, UpdatesWhileAReplayRuns) {
   std::vector<Shown> shown;
   std::string png;
   {
-    test::DevtoolsChromium browser(chromium, flags);
-    const std::string url = fmt::format("http://127.0.0.1:{}/", http);
-    const std::string target = test::reply_field(
-        browser.call("Target.createTarget", "{\"url\":\"" + url + "\"}"), "targetId");
-    ASSERT_FALSE(target.empty()) << "Chromium did not open the page";
-    const std::string session = test::reply_field(
-        browser.call("Target.attachToTarget", "{\"targetId\":\"" + target + "\",\"flatten\":true}"),
-        "sessionId");
-    browser.call("Emulation.setDeviceMetricsOverride",
-                 R"({"width":1400,"height":900,"deviceScaleFactor":1,"mobile":false})", session);
+    test::DevtoolsChromium browser(chromium, test::headless_flags(dir / "profile"));
+    const std::string session = test::open_page(browser, fmt::format("http://127.0.0.1:{}/", http));
+    ASSERT_FALSE(session.empty()) << "Chromium did not open the page";
     for (int i = 0; i < 2; ++i) {
       std::this_thread::sleep_for(i == 0 ? 3s : 1500ms);
       const std::string dom = test::percent_decoded(test::reply_field(

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <thread>
@@ -127,6 +128,38 @@ inline std::string reply_field(const std::string& reply, const std::string& key)
   if (begin == std::string::npos) return {};
   const size_t value = begin + start.size(), end = reply.find('"', value);
   return end == std::string::npos ? std::string() : reply.substr(value, end - value);
+}
+
+// The flags of a headless Chromium (no sandbox, no GPU, no first run) on a screen of
+// width × height, its profile in `profile`.
+inline std::vector<std::string> headless_flags(const std::filesystem::path& profile,
+                                               int width = 1400, int height = 900) {
+  return {"--headless",
+          "--no-sandbox",
+          "--disable-gpu",
+          "--disable-background-networking",
+          "--no-first-run",
+          "--hide-scrollbars",
+          "--window-size=" + std::to_string(width) + "," + std::to_string(height),
+          "--user-data-dir=" + profile.string()};
+}
+
+// Opens `url` in a new target, attaches to it (flattened) and sets its viewport to the screen
+// (the window's is smaller by its frame): the session id, empty when Chromium did not open it.
+inline std::string open_page(DevtoolsChromium& browser, const std::string& url, int width = 1400,
+                             int height = 900) {
+  const std::string target =
+      reply_field(browser.call("Target.createTarget", "{\"url\":\"" + url + "\"}"), "targetId");
+  if (target.empty()) return {};
+  const std::string session = reply_field(
+      browser.call("Target.attachToTarget", "{\"targetId\":\"" + target + "\",\"flatten\":true}"),
+      "sessionId");
+  if (session.empty()) return {};
+  browser.call("Emulation.setDeviceMetricsOverride",
+               "{\"width\":" + std::to_string(width) + ",\"height\":" + std::to_string(height) +
+                   ",\"deviceScaleFactor\":1,\"mobile\":false}",
+               session);
+  return session;
 }
 
 inline std::string percent_decoded(const std::string& text) {
