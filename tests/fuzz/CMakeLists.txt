@@ -14,6 +14,7 @@ function(iceload_add_fuzzer name)
 endfunction()
 
 iceload_add_fuzzer(csv iceload::rundir)
+iceload_add_fuzzer(npy iceload::rundir)
 iceload_add_fuzzer(metrics iceload::rundir)
 iceload_add_fuzzer(scene iceload::rundir)
 iceload_add_fuzzer(nmea iceload::nmea iceload::rundir)

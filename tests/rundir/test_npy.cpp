@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "iceload/rundir/error.hpp"
 #include "iceload/rundir/npy.hpp"
 
 namespace iceload::rundir {
@@ -78,6 +79,67 @@ TEST(Npy, UncommittedWriterLeavesNothing) {
   }
   EXPECT_FALSE(std::filesystem::exists(file));
   EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+}
+
+}  // namespace
+}  // namespace iceload::rundir
+
+namespace iceload::rundir {
+namespace {
+
+TEST(Npy, ReadBackIsWhatWasWritten) {
+  const auto file = scratch("roundtrip.npy");
+  {
+    NpyWriter w(file, {"t", "x", "y"});
+    for (int k = 0; k < 10000; ++k) {
+      const double row[3] = {0.01 * k, std::sin(k), -std::exp(1e-3 * k)};
+      w.row(row);
+    }
+    w.commit();
+  }
+  const NpyTable t = read_npy_table(file);
+  ASSERT_EQ(t.names, (std::vector<std::string>{"t", "x", "y"}));
+  ASSERT_EQ(t.columns[0].size(), 10000u);
+  for (int k = 0; k < 10000; ++k) {
+    ASSERT_EQ(t.columns[0][k], 0.01 * k);
+    ASSERT_EQ(t.columns[1][k], std::sin(k));
+    ASSERT_EQ(t.columns[2][k], -std::exp(1e-3 * k));
+  }
+}
+
+// Each broken file names the file and what is wrong.
+TEST(Npy, BrokenFilesAreRefusedByName) {
+  const auto good = scratch("good.npy");
+  {
+    NpyWriter w(good, {"t", "x"});
+    const double row[2] = {1.0, 2.0};
+    w.row(row);
+    w.row(row);
+    w.commit();
+  }
+  const std::string bytes = slurp(good);
+  auto refused = [&](const std::string& name, const std::string& content) {
+    const auto file = scratch(name);
+    std::ofstream(file, std::ios::binary) << content;
+    try {
+      read_npy_table(file);
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << name << " was read";
+    return std::string();
+  };
+  EXPECT_NE(refused("text.npy", "t,x\n1,2\n").find("not a .npy"), std::string::npos);
+  EXPECT_NE(refused("short.npy", bytes.substr(0, bytes.size() - 8)).find("needs"),
+            std::string::npos);
+  std::string f4 = bytes;
+  f4.replace(f4.find("<f8"), 3, "<f4");
+  EXPECT_NE(refused("f4.npy", f4).find("'<f4'"), std::string::npos);
+  std::string fortran = bytes;
+  fortran.replace(fortran.find("False"), 5, "True ");
+  EXPECT_NE(refused("fortran.npy", fortran).find("fortran_order"), std::string::npos);
+  EXPECT_NE(refused("cut.npy", bytes.substr(0, 30)).find("cut short"), std::string::npos);
 }
 
 }  // namespace

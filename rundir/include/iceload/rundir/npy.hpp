@@ -43,4 +43,13 @@ class NpyWriter {
   std::uint64_t rows_ = 0;
 };
 
+// A table NpyWriter wrote (or any .npy of one record of '<f8' fields per row, version 1–3), read
+// whole: its column names and values. InputError "FILE: ..." naming what is wrong (not .npy, a
+// field that is not '<f8', Fortran order, a shape or size that does not match).
+struct NpyTable {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+NpyTable read_npy_table(const std::filesystem::path& file);
+
 }  // namespace iceload::rundir
