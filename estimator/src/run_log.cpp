@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <string_view>
 
+#include "chained_stream.hpp"
 #include "iceload/rundir/error.hpp"
 #include "iceload/rundir/layout.hpp"
 #include "iceload/rundir/utc.hpp"
@@ -93,60 +95,114 @@ SpeedLogSample speed_log_of_row(std::span<const double> v) {
   return {v[0], Vec2(v[1], v[2])};
 }
 
+namespace {
+// Each run directory's shift onto the first one's clock: its UTC start less the first's when
+// every directory has sensors/utc_start.txt, 0 when none has (one clock); a mix is refused.
+std::vector<double> clock_shifts(std::span<const std::filesystem::path> dirs) {
+  std::vector<double> shifts(dirs.size(), 0.0);
+  const std::filesystem::path first = dirs[0] / rundir::kUtcStartFile;
+  const bool timed = std::filesystem::exists(first);
+  for (size_t i = 1; i < dirs.size(); ++i) {
+    const std::filesystem::path file = dirs[i] / rundir::kUtcStartFile;
+    if (std::filesystem::exists(file) != timed) {
+      throw InputError(fmt::format(
+          "{}: no {}, but {} has one: run directories read as one log need one each, or none",
+          (timed ? dirs[i] : dirs[0]).string(), rundir::kUtcStartFile,
+          (timed ? dirs[0] : dirs[i]).string()));
+    }
+    if (timed) shifts[i] = rundir::utc_start_offset(first, file);
+  }
+  return shifts;
+}
+
+std::string joined(const std::vector<std::string>& v, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) out += separator;
+    out += v[i];
+  }
+  return out;
+}
+
+// The optional columns of gnss.csv (rundir::gnss_quality_columns) that a header has.
+std::vector<std::string> gnss_quality_columns_of(const std::filesystem::path& file) {
+  std::vector<std::string> present;
+  if (!std::filesystem::exists(file)) return present;
+  const std::vector<std::string> header = csv_header(file);
+  for (const std::string& c : rundir::gnss_quality_columns()) {
+    if (std::find(header.begin(), header.end(), c) != header.end()) present.push_back(c);
+  }
+  return present;
+}
+}  // namespace
+
 struct RunLog::Streams {
-  std::vector<std::unique_ptr<CsvPrefetcher>> imu;  // parsed on their own threads
-  CsvReader gnss, heading, wind, prop;
-  int gnss_fix_quality = -1, gnss_hdop = -1;  // value index of gnss.csv's optional columns
-  std::optional<CsvReader> speed_log;         // when vessel.toml has [speed_log]
-  std::uintmax_t imu_bytes = 1;
+  std::vector<ChainedStream<CsvPrefetcher>> imu;  // parsed on their own threads
+  ChainedStream<CsvReader> gnss, heading, wind, prop;
+  int gnss_fix_quality = -1, gnss_hdop = -1;          // value index of gnss.csv's optional columns
+  std::optional<ChainedStream<CsvReader>> speed_log;  // when vessel.toml has [speed_log]
 };
 
 RunLog::RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
                RunLogOptions options)
+    : RunLog(std::span<const std::filesystem::path>(&run_dir, 1), vessel, options) {}
+
+RunLog::RunLog(std::span<const std::filesystem::path> run_dirs, const VesselParams& vessel,
+               RunLogOptions options)
     : options_(options) {
-  auto open = [&](const std::filesystem::path& p, const std::vector<std::string>& cols,
-                  CsvOptions csv = {}) {
-    if (!std::filesystem::exists(p))
-      throw InputError(fmt::format("{}: file not found", p.string()));
-    return CsvReader(p, cols, csv);
+  if (run_dirs.empty()) throw InputError("no run directory given");
+  const std::vector<double> shifts = clock_shifts(run_dirs);
+  auto files = [&](const std::filesystem::path& name) {
+    std::vector<std::filesystem::path> f;
+    for (const std::filesystem::path& dir : run_dirs)
+      f.push_back(dir / name);
+    return f;
+  };
+  auto chain = [&](const std::filesystem::path& name, std::vector<std::string> columns,
+                   CsvOptions csv) {
+    return ChainedStream<CsvReader>(files(name), shifts, std::move(columns), csv);
   };
   CsvOptions values;
   values.allow_nan = options_.nan_samples;
-  // gnss.csv with those of its optional columns that the header has.
-  const std::filesystem::path gnss_file = run_dir / rundir::kGnssFile;
+  // gnss.csv with those of its optional columns that the header has (the same in every file).
+  const std::vector<std::filesystem::path> gnss_files = files(rundir::kGnssFile);
+  const std::vector<std::string> quality = gnss_quality_columns_of(gnss_files[0]);
+  for (size_t i = 1; i < gnss_files.size(); ++i) {
+    const std::vector<std::string> other = gnss_quality_columns_of(gnss_files[i]);
+    if (std::filesystem::exists(gnss_files[i]) && other != quality) {
+      auto names = [](const std::vector<std::string>& v) {
+        return v.empty() ? std::string("none") : joined(v, ",");
+      };
+      throw InputError(fmt::format(
+          "{}:1: optional columns {}, but {} has {}: a log's gnss.csv files must have the same",
+          gnss_files[i].string(), names(other), gnss_files[0].string(), names(quality)));
+    }
+  }
   std::vector<std::string> gnss_columns = rundir::gnss_columns();
   int fix_quality = -1, hdop = -1;
-  if (std::filesystem::exists(gnss_file)) {
-    const std::vector<std::string> header = csv_header(gnss_file);
-    for (const std::string& c : rundir::gnss_quality_columns()) {
-      if (std::find(header.begin(), header.end(), c) == header.end()) continue;
-      (c == "hdop" ? hdop : fix_quality) = static_cast<int>(gnss_columns.size());
-      gnss_columns.push_back(c);
-    }
+  for (const std::string& c : quality) {
+    (c == "hdop" ? hdop : fix_quality) = static_cast<int>(gnss_columns.size());
+    gnss_columns.push_back(c);
   }
   s_ = std::unique_ptr<Streams>(new Streams{
       {},
-      open(gnss_file, gnss_columns, values),
-      open(run_dir / rundir::kHeadingFile, rundir::heading_columns(), values),
-      open(run_dir / rundir::kWindFile, rundir::wind_columns(), values),
-      open(run_dir / rundir::kPropulsionFile, rundir::propulsion_columns(), values),
-      -1,
-      -1,
+      chain(rundir::kGnssFile, gnss_columns, values),
+      chain(rundir::kHeadingFile, rundir::heading_columns(), values),
+      chain(rundir::kWindFile, rundir::wind_columns(), values),
+      chain(rundir::kPropulsionFile, rundir::propulsion_columns(), values),
+      fix_quality,
+      hdop,
       std::nullopt,
   });
-  s_->gnss_fix_quality = fix_quality;
-  s_->gnss_hdop = hdop;
+  s_->imu.reserve(vessel.imus.size());
   for (const ImuMount& m : vessel.imus) {
     CsvOptions csv;
     csv.allow_nan = options_.imu_faults;  // the time column must be finite all the same
-    s_->imu.push_back(
-        std::make_unique<CsvPrefetcher>(open(run_dir / m.file, rundir::imu_columns(), csv)));
+    s_->imu.emplace_back(files(m.file), shifts, rundir::imu_columns(), csv);
   }
   if (vessel.speed_log.present)
-    s_->speed_log.emplace(
-        open(run_dir / vessel.speed_log.file, rundir::speed_log_columns(), values));
-  s_->imu_bytes =
-      std::max<std::uintmax_t>(1, std::filesystem::file_size(run_dir / vessel.imus[0].file));
+    s_->speed_log.emplace(files(vessel.speed_log.file), shifts, rundir::speed_log_columns(),
+                          values);
 }
 
 RunLog::~RunLog() = default;
@@ -167,7 +223,7 @@ RunLogStats RunLog::play(Pipeline& pipeline,
   // Whether each IMU reader holds a row not yet used.
   std::vector<char> pending(s.imu.size(), 0);
   for (size_t k = 0; k < s.imu.size(); ++k)
-    pending[k] = s.imu[k]->next() ? 1 : 0;
+    pending[k] = s.imu[k].next() ? 1 : 0;
   while (true) {
     // One epoch: the next row of every IMU file, at one time (with faults allowed: the rows
     // within the tolerance of the earliest pending one; the other IMUs have no sample).
@@ -179,15 +235,15 @@ RunLogStats RunLog::play(Pipeline& pipeline,
         any_end = true;
         continue;
       }
-      if (s.imu[k]->time() < t) t = s.imu[k]->time(), first = k;
+      if (s.imu[k].time() < t) t = s.imu[k].time(), first = k;
     }
     if (!options_.imu_faults && any_end) break;
     if (!std::isfinite(t)) break;
     for (size_t k = 0; k < s.imu.size(); ++k) {
-      const CsvPrefetcher& r = *s.imu[k];
+      const ChainedStream<CsvPrefetcher>& r = s.imu[k];
       const bool in_epoch = pending[k] && std::abs(r.time() - t) <= options_.imu_sync_tolerance;
       if (!in_epoch && !options_.imu_faults) {
-        const CsvPrefetcher& ref = *s.imu[k == 0 ? first : 0];
+        const ChainedStream<CsvPrefetcher>& ref = s.imu[k == 0 ? first : 0];
         throw InputError(fmt::format(
             "{}:{}: t = {} but {} has t = {} in the same row; IMU logs must share a clock "
             "(tolerance {} s)",
@@ -241,10 +297,10 @@ RunLogStats RunLog::play(Pipeline& pipeline,
       on_estimate(estimate);
     }
     for (size_t k = 0; k < s.imu.size(); ++k) {
-      if (epoch.valid[k]) pending[k] = s.imu[k]->next() ? 1 : 0;
+      if (epoch.valid[k]) pending[k] = s.imu[k].next() ? 1 : 0;
     }
     if (on_progress && (++rows & 1023) == 0) {
-      const double fraction = s.imu[0]->bytes_read() / static_cast<double>(s.imu_bytes);
+      const double fraction = s.imu[0].bytes_read() / s.imu[0].bytes();
       if (fraction >= next_report) {
         on_progress(fraction);
         next_report = fraction + 0.01;
@@ -270,6 +326,13 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
 EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
                                        const VesselParams& vessel, const EstimateRequest& request,
                                        const std::filesystem::path& out) {
+  return estimate_run_directory(std::span<const std::filesystem::path>(&run_dir, 1), vessel,
+                                request, out);
+}
+
+EstimateSummary estimate_run_directory(std::span<const std::filesystem::path> run_dirs,
+                                       const VesselParams& vessel, const EstimateRequest& request,
+                                       const std::filesystem::path& out) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::unique_ptr<Pipeline> pipeline = make_pipeline(request.pipeline, vessel, request.options);
   if (request.smooth && !pipeline->can_smooth()) {
@@ -281,13 +344,13 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
   RunLogOptions log_options;
   log_options.imu_faults = pipeline->tolerates_imu_faults();
   log_options.nan_samples = pipeline->tolerates_imu_faults();  // the ingestion guard's
-  RunLog log(run_dir, vessel, log_options);
+  RunLog log(run_dirs, vessel, log_options);
   EstimateSummary summary;
   summary.pipeline = std::string(pipeline->name());
   summary.dofs = pipeline->estimated_dofs();
   summary.smoothed = request.smooth;
   const EstimateLayout layout{summary.dofs, pipeline->reports_uncertainty(),
-                              rundir::read_utc_start(run_dir / rundir::kUtcStartFile)
+                              rundir::read_utc_start(run_dirs[0] / rundir::kUtcStartFile)
                                   .value_or(std::numeric_limits<double>::quiet_NaN())};
   const std::vector<std::string> columns = estimate_columns(layout);
   const std::string comment = fmt::format("iceload estimate --pipeline {}{}", pipeline->name(),
@@ -318,10 +381,13 @@ EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
       request.on_progress);
   const RunLogStats& st = summary.stats;
   if (st.estimates == 0) {
+    std::vector<std::string> dirs;
+    for (const std::filesystem::path& dir : run_dirs)
+      dirs.push_back(dir.string());
     throw InputError(fmt::format(
         "{}: no estimate was produced ({} IMU epochs, {} GNSS fixes, {} headings, {} wind, {} "
         "propulsion samples): the pipeline needs a heading, two GNSS fixes, wind and propulsion",
-        run_dir.string(), st.imu_epochs, st.gnss_fixes, st.headings, st.winds, st.propulsions));
+        joined(dirs, ", "), st.imu_epochs, st.gnss_fixes, st.headings, st.winds, st.propulsions));
   }
   if (writer) writer->commit();
   if (spool) {

@@ -4,7 +4,8 @@ The C++ library (the extension module iceload._iceload) with numpy arrays in and
 DataFrames where pandas is installed (docs/python.md):
 
     read_run(dir)               a run directory's tables: {name: {column: array}}, .frames
-    estimate(run_dir, ...)      `iceload estimate`'s estimate.csv, bit for bit, as arrays
+    estimate(run_dir, ...)      `iceload estimate`'s estimate.csv, bit for bit, as arrays (a
+                                list of run directories of consecutive logs: one log)
     Estimator(vessel, ...)      the streaming estimator: samples in, one row per IMU epoch out
     simulate, score, run        the testbed (`iceload simulate`, `score`, `run`)
 
@@ -18,7 +19,7 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Mapping
-from typing import Any, Iterator, Optional, Union
+from typing import Any, Iterator, Optional, Sequence, Union
 
 from . import _iceload
 from ._iceload import InputError
@@ -129,7 +130,7 @@ def read_csv(file: PathLike, pandas: bool = False):
 
 
 def estimate(
-    run_dir: PathLike,
+    run_dir: Union[PathLike, Sequence[PathLike]],
     pipeline: str = "paper",
     smooth: bool = False,
     options: Optional[PathLike] = None,
@@ -138,14 +139,20 @@ def estimate(
     events: Optional[list] = None,
     pandas: bool = False,
 ):
-    """`iceload estimate RUN_DIR --pipeline PIPELINE [--smooth] [--options F] [--vessel V]
+    """`iceload estimate RUN_DIR... --pipeline PIPELINE [--smooth] [--options F] [--vessel V]
     [-o OUTPUT]`: {column: array} with estimate.csv's columns, equal bit for bit to the
-    command's file. `options`: an options TOML file or its text; `output`: also write the CSV
-    there (else a temporary is used); `events`: a list to which the pipeline's events are
-    appended as (t, message); pandas=True: a DataFrame."""
+    command's file. `run_dir`: a run directory, or a list of run directories of consecutive logs
+    read as one log (README, "Several run directories as one log"; the first one's vessel.toml).
+    `options`: an options TOML file or its text; `output`: also write the CSV there (else a
+    temporary is used); `events`: a list to which the pipeline's events are appended as
+    (t, message); pandas=True: a DataFrame."""
     opt_file, opt_text = _options(options)
+    if isinstance(run_dir, (str, bytes, os.PathLike)):
+        run_dirs = [os.fspath(run_dir)]
+    else:
+        run_dirs = [os.fspath(d) for d in run_dir]
     columns, ev = _iceload.estimate(
-        os.fspath(run_dir), pipeline, bool(smooth), opt_file, opt_text, _path(output), _path(vessel)
+        run_dirs, pipeline, bool(smooth), opt_file, opt_text, _path(output), _path(vessel)
     )
     if events is not None:
         events.extend(ev)

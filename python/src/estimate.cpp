@@ -63,19 +63,23 @@ class TempDir {
 };
 
 struct EstimateArgs {
-  std::string run_dir, pipeline;
+  std::vector<std::string> run_dirs;  // one, or several of consecutive logs read as one
+  std::string pipeline;
   bool smooth = false;
   std::optional<std::string> options_file, options_text, output, vessel_file;
 };
 
-// `iceload estimate RUN_DIR --pipeline P [--smooth] [--options F] [--vessel V] [-o OUT]`, its
+// `iceload estimate RUN_DIR... --pipeline P [--smooth] [--options F] [--vessel V] [-o OUT]`, its
 // output read back.
 std::pair<Columns, Events> estimate(const EstimateArgs& a) {
-  const fs::path run_dir(a.run_dir);
-  if (!fs::is_directory(run_dir))
-    throw InputError(fmt::format("{}: not a run directory", run_dir.string()));
+  const std::vector<fs::path> run_dirs(a.run_dirs.begin(), a.run_dirs.end());
+  if (run_dirs.empty()) throw InputError("estimate: no run directory given");
+  for (const fs::path& dir : run_dirs) {
+    if (!fs::is_directory(dir))
+      throw InputError(fmt::format("{}: not a run directory", dir.string()));
+  }
   const VesselParams vessel =
-      vessel_of(a.vessel_file ? fs::path(*a.vessel_file) : run_dir / rundir::kVesselFile);
+      vessel_of(a.vessel_file ? fs::path(*a.vessel_file) : run_dirs[0] / rundir::kVesselFile);
   EstimateRequest request;
   request.pipeline = pipeline_kind(a.pipeline, "pipeline");
   request.options = options_of(a.options_file, a.options_text);
@@ -85,7 +89,7 @@ std::pair<Columns, Events> estimate(const EstimateArgs& a) {
   std::optional<TempDir> temp;
   if (!a.output) temp.emplace();
   const fs::path out = a.output ? fs::path(*a.output) : temp->path() / rundir::kEstimateFile;
-  estimate_run_directory(run_dir, vessel, request, out);
+  estimate_run_directory(run_dirs, vessel, request, out);
   return {read_columns(out), std::move(events)};
 }
 
@@ -199,10 +203,10 @@ class StreamingEstimator {
 void bind_estimate(py::module_& m) {
   m.def(
       "estimate",
-      [](std::string run_dir, std::string pipeline, bool smooth,
+      [](std::vector<std::string> run_dirs, std::string pipeline, bool smooth,
          std::optional<std::string> options_file, std::optional<std::string> options_text,
          std::optional<std::string> output, std::optional<std::string> vessel_file) {
-        const EstimateArgs a{.run_dir = std::move(run_dir),
+        const EstimateArgs a{.run_dirs = std::move(run_dirs),
                              .pipeline = std::move(pipeline),
                              .smooth = smooth,
                              .options_file = std::move(options_file),
@@ -216,7 +220,7 @@ void bind_estimate(py::module_& m) {
         }
         return py::make_tuple(to_dict(std::move(result.first)), to_list(std::move(result.second)));
       },
-      py::arg("run_dir"), py::arg("pipeline"), py::arg("smooth"), py::arg("options_file"),
+      py::arg("run_dirs"), py::arg("pipeline"), py::arg("smooth"), py::arg("options_file"),
       py::arg("options_text"), py::arg("output"), py::arg("vessel"),
       "(columns, events) of `iceload estimate` with these arguments");
 

@@ -4,7 +4,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <string_view>
+#include <utility>
 
 #include "iceload/rundir/error.hpp"
 
@@ -43,7 +46,9 @@ void write_utc_start(const std::filesystem::path& file, double unix_seconds) {
   if (!out) throw InputError(fmt::format("{}: write failed", file.string()));
 }
 
-std::optional<double> read_utc_start(const std::filesystem::path& file) {
+namespace {
+// The value's text (after "unix ") and its number; nullopt when the file does not exist.
+std::optional<std::pair<std::string, double>> read_utc_text(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) return std::nullopt;
   std::ifstream in(file);
   std::string line;
@@ -54,7 +59,45 @@ std::optional<double> read_utc_start(const std::filesystem::path& file) {
   const auto [end, ec] = std::from_chars(first, line.data() + line.size(), v);
   if (ec != std::errc() || end != line.data() + line.size() || !std::isfinite(v))
     throw InputError(fmt::format("{}:1: '{}' is not a Unix time", file.string(), line.substr(5)));
-  return v;
+  return std::pair(line.substr(5), v);
+}
+
+// Whole seconds and nanoseconds of a decimal [-]D…D[.D…D] (at most 18 and 9 digits), else nullopt.
+std::optional<std::pair<long long, long long>> decimal_ns(std::string_view s) {
+  const bool negative = s.starts_with('-');
+  if (negative) s.remove_prefix(1);
+  const size_t dot = s.find('.');
+  const std::string_view whole = s.substr(0, dot);
+  const std::string_view frac = dot == std::string_view::npos ? "" : s.substr(dot + 1);
+  if (whole.empty() || whole.size() > 18 || frac.size() > 9) return std::nullopt;
+  long long sec = 0, ns = 0, scale = 100000000;
+  for (const char c : whole) {
+    if (c < '0' || c > '9') return std::nullopt;
+    sec = sec * 10 + (c - '0');
+  }
+  for (const char c : frac) {
+    if (c < '0' || c > '9') return std::nullopt;
+    ns += (c - '0') * scale;
+    scale /= 10;
+  }
+  return negative ? std::pair(-sec, -ns) : std::pair(sec, ns);
+}
+}  // namespace
+
+std::optional<double> read_utc_start(const std::filesystem::path& file) {
+  const auto text = read_utc_text(file);
+  if (!text) return std::nullopt;
+  return text->second;
+}
+
+double utc_start_offset(const std::filesystem::path& from, const std::filesystem::path& to) {
+  const auto a = read_utc_text(from), b = read_utc_text(to);
+  if (!a || !b) throw InputError(fmt::format("{}: file not found", (a ? to : from).string()));
+  const auto da = decimal_ns(a->first), db = decimal_ns(b->first);
+  if (!da || !db || std::abs(db->first - da->first) > 9'000'000'000LL) return b->second - a->second;
+  // Nanoseconds as an integer: exact, then one rounding.
+  const long long ns = (db->first - da->first) * 1'000'000'000LL + (db->second - da->second);
+  return static_cast<double>(ns) / 1e9;
 }
 
 }  // namespace iceload::rundir

@@ -1,8 +1,11 @@
-// iceload estimate RUN_DIR: replay a run directory's sensor logs through a pipeline and write
-// RUN_DIR/estimate.csv.
+// iceload estimate RUN_DIR...: replay a run directory's sensor logs (or those of several run
+// directories of consecutive logs, as one) through a pipeline and write RUN_DIR/estimate.csv
+// (the first one's).
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "iceload/estimator/error.hpp"
@@ -15,7 +18,7 @@ namespace iceload::cli {
 namespace {
 
 struct EstimateArgs {
-  std::string run_dir;
+  std::vector<std::string> run_dirs;
   std::string pipeline = "paper";
   std::string options_file;
   std::string vessel_file;
@@ -26,10 +29,12 @@ struct EstimateArgs {
 };
 
 void run_estimate(const EstimateArgs& args) {
-  const std::filesystem::path run_dir(args.run_dir);
-  if (!std::filesystem::is_directory(run_dir)) {
-    throw InputError(fmt::format("{}: not a run directory", run_dir.string()));
+  const std::vector<std::filesystem::path> run_dirs(args.run_dirs.begin(), args.run_dirs.end());
+  for (const std::filesystem::path& dir : run_dirs) {
+    if (!std::filesystem::is_directory(dir))
+      throw InputError(fmt::format("{}: not a run directory", dir.string()));
   }
+  const std::filesystem::path& run_dir = run_dirs.front();
   const std::filesystem::path vessel_path =
       args.vessel_file.empty() ? run_dir / "vessel.toml" : std::filesystem::path(args.vessel_file);
   if (!std::filesystem::exists(vessel_path)) {
@@ -56,7 +61,7 @@ void run_estimate(const EstimateArgs& args) {
       fmt::print(stderr, "(further events not shown)\n");
     }
   };
-  const EstimateSummary summary = estimate_run_directory(run_dir, vessel, request, out_path);
+  const EstimateSummary summary = estimate_run_directory(run_dirs, vessel, request, out_path);
   bar.finish();
   const RunLogStats& stats = summary.stats;
   const std::array<bool, 6>& dofs = summary.dofs;
@@ -65,6 +70,9 @@ void run_estimate(const EstimateArgs& args) {
   const double duration = stats.t_last - stats.t_first;
   const double wall = summary.wall;
   fmt::print("pipeline      {}{}\n", summary.pipeline, summary.smoothed ? " (smoothed)" : "");
+  if (run_dirs.size() > 1)
+    fmt::print("runs          {} run directories as one log, {} to {}\n", run_dirs.size(),
+               run_dirs.front().string(), run_dirs.back().string());
   fmt::print(
       "log           {:.1f} s, {} IMU epochs x {} IMUs, {} GNSS, {} heading, {} wind, {} "
       "propulsion\n",
@@ -89,16 +97,20 @@ void add_estimate_command(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("estimate",
                          "Estimate motion and loads from RUN_DIR/sensors and RUN_DIR/vessel.toml; "
-                         "writes RUN_DIR/estimate.csv");
-  cmd->add_option("run_dir", args->run_dir, "Run directory (sensors/*.csv, vessel.toml)")
+                         "writes RUN_DIR/estimate.csv. Several RUN_DIRs of consecutive logs are "
+                         "read as one log (the first one's vessel.toml and estimate.csv)");
+  cmd->add_option("run_dir", args->run_dirs,
+                  "Run directory (sensors/*.csv, vessel.toml), or several of consecutive logs: "
+                  "with sensors/utc_start.txt in each, times on the first one's clock")
       ->required();
   cmd->add_option("--pipeline", args->pipeline,
                   fmt::format("Estimation pipeline ({})", fmt::join(pipeline_names(), ", ")))
       ->capture_default_str();
   cmd->add_option("--options", args->options_file, "Estimator options TOML (filter tuning)");
   cmd->add_option("--vessel", args->vessel_file,
-                  "Vessel description (default RUN_DIR/vessel.toml)");
-  cmd->add_option("-o,--output", args->output, "Output CSV (default RUN_DIR/estimate.csv)");
+                  "Vessel description (default the first RUN_DIR/vessel.toml)");
+  cmd->add_option("-o,--output", args->output,
+                  "Output CSV (default the first RUN_DIR/estimate.csv)");
   cmd->add_flag("--smooth", args->smooth,
                 "Rauch-Tung-Striebel pass over the whole log: the smoothed ice load and its "
                 "standard deviation (pipelines with a load filter: aided)");

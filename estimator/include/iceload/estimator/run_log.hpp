@@ -1,6 +1,8 @@
 // Offline replay of a run directory (design.md, "The run directory"): the sensor CSVs are read
 // row by row and merged by time into the streaming calls of a Pipeline. Memory is flat in log
 // length. Samples of other streams at time t reach the pipeline before the IMU epoch at t.
+// Several run directories of consecutive logs are one log (README, "Several run directories as
+// one log"): each stream's files read in turn, on the first directory's clock.
 #pragma once
 
 #include <limits>
@@ -49,6 +51,11 @@ class RunLog {
   // column (naming both).
   RunLog(const std::filesystem::path& run_dir, const VesselParams& vessel,
          RunLogOptions options = {});
+  // Run directories of consecutive logs as one log (README, "Several run directories as one
+  // log"): times shifted onto the first one's clock by their utc_start.txt; InputError on a mix
+  // of with and without, or a file not starting after the previous one's last (naming both).
+  RunLog(std::span<const std::filesystem::path> run_dirs, const VesselParams& vessel,
+         RunLogOptions options = {});
   ~RunLog();
 
   // Feeds the whole log to `pipeline`; `on_estimate` receives every estimate; `on_progress`
@@ -85,6 +92,11 @@ struct EstimateRequest {
   std::function<void(double t, const std::string&)> on_event;  // pipeline events
 };
 EstimateSummary estimate_run_directory(const std::filesystem::path& run_dir,
+                                       const VesselParams& vessel, const EstimateRequest& request,
+                                       const std::filesystem::path& out);
+// The same of run directories of consecutive logs, read as one (RunLog); the `utc` column is
+// the first directory's UTC start + t.
+EstimateSummary estimate_run_directory(std::span<const std::filesystem::path> run_dirs,
                                        const VesselParams& vessel, const EstimateRequest& request,
                                        const std::filesystem::path& out);
 // The causal estimate with the default request but for pipeline, options and progress.

@@ -16,5 +16,10 @@ std::string iso8601_utc(double unix_seconds);
 void write_utc_start(const std::filesystem::path& file, double unix_seconds);
 // nullopt when the file does not exist; InputError naming file and line when it is malformed.
 std::optional<double> read_utc_start(const std::filesystem::path& file);
+// The time from one utc_start.txt's UTC to another's (`to` − `from`, s; errors as read_utc_start,
+// and InputError when either file does not exist): from their decimal digits, exact but for the
+// one rounding of the result, where the difference of the two doubles would keep their own
+// rounding (2.4e-7 s at today's Unix times). Beyond 9 decimals: the doubles' difference.
+double utc_start_offset(const std::filesystem::path& from, const std::filesystem::path& to);
 
 }  // namespace iceload::rundir
