@@ -4,60 +4,105 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string_view>
 
 #include "chained_stream.hpp"
+#include "iceload/estimator/spool.hpp"
 #include "iceload/rundir/error.hpp"
 #include "iceload/rundir/layout.hpp"
+#include "iceload/rundir/npy.hpp"
 #include "iceload/rundir/utc.hpp"
 
 namespace iceload {
 
 namespace {
-// Rows of doubles in a temporary binary file, removed on destruction: the causal pass of a
-// smoothed estimate, read back (as often as the smoother needs) without parsing text.
+// Rows of doubles of one width in an unlinked temporary file (spool.hpp): the causal pass of a
+// smoothed estimate, read back (as often as the smoother needs) without parsing text, in blocks
+// of about 1 MiB each way.
 class RowSpool {
  public:
-  RowSpool(std::filesystem::path path, size_t columns) : path_(std::move(path)), n_(columns) {
-    out_ = std::fopen(path_.string().c_str(), "wb");
-    if (!out_) throw InputError(fmt::format("{}: cannot write", path_.string()));
+  explicit RowSpool(size_t columns)
+      : n_(columns), block_rows_(std::max<size_t>(1, Spool<double>::kBlockBytes / 8 / columns)) {
+    buffer_.reserve(block_rows_ * n_);
   }
-  ~RowSpool() {
-    if (out_) std::fclose(out_);
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
+  void write(std::span<const double> row) {
+    buffer_.insert(buffer_.end(), row.begin(), row.end());
+    if (buffer_.size() >= block_rows_ * n_) flush();
   }
-  RowSpool(const RowSpool&) = delete;
-  RowSpool& operator=(const RowSpool&) = delete;
-
-  void write(const std::vector<double>& row) {
-    if (std::fwrite(row.data(), sizeof(double), n_, out_) != n_)
-      throw InputError(fmt::format("{}: write failed (disk full?)", path_.string()));
-  }
-  void close() {
-    if (out_ && std::fclose(out_) != 0)
-      throw InputError(fmt::format("{}: write failed", path_.string()));
-    out_ = nullptr;
-  }
+  void close() { flush(); }
   Pipeline::RowReader reader() const {
-    std::shared_ptr<std::FILE> in(std::fopen(path_.string().c_str(), "rb"), [](std::FILE* f) {
-      if (f) std::fclose(f);
-    });
-    if (!in) throw InputError(fmt::format("{}: cannot read", path_.string()));
-    const size_t n = n_;
-    return [in, n](std::vector<double>& row) {
-      row.resize(n);
-      return std::fread(row.data(), sizeof(double), n, in.get()) == n;
+    struct Cursor {
+      std::vector<double> block;
+      size_t at = 0;             // values of `block` used
+      std::uint64_t offset = 0;  // bytes of the file read
+    };
+    auto cursor = std::make_shared<Cursor>();
+    return [this, cursor](std::vector<double>& row) {
+      Cursor& c = *cursor;
+      if (c.at == c.block.size()) {
+        if (c.offset >= bytes_) return false;
+        const std::uint64_t bytes =
+            std::min<std::uint64_t>(bytes_ - c.offset, block_rows_ * n_ * sizeof(double));
+        c.block.resize(static_cast<size_t>(bytes / sizeof(double)));
+        file_.read(c.block.data(), static_cast<size_t>(bytes), c.offset);
+        c.offset += bytes;
+        c.at = 0;
+      }
+      row.assign(c.block.begin() + static_cast<std::ptrdiff_t>(c.at),
+                 c.block.begin() + static_cast<std::ptrdiff_t>(c.at + n_));
+      c.at += n_;
+      return true;
     };
   }
 
  private:
-  std::filesystem::path path_;
-  size_t n_;
-  std::FILE* out_ = nullptr;
+  void flush() {
+    if (buffer_.empty()) return;
+    file_.write(buffer_.data(), buffer_.size() * sizeof(double), bytes_);
+    bytes_ += buffer_.size() * sizeof(double);
+    buffer_.clear();
+  }
+  size_t n_, block_rows_;
+  SpoolFile file_;
+  std::vector<double> buffer_;  // rows not yet on the file
+  std::uint64_t bytes_ = 0;     // on the file
+};
+
+// The estimate's file: estimate.csv, or the binary table when its name ends in .npy
+// (rundir/npy.hpp; the CSV's columns, no comment line).
+class EstimateOutput {
+ public:
+  EstimateOutput(const std::filesystem::path& out, const std::vector<std::string>& columns,
+                 const std::string& comment) {
+    if (out.extension() == std::filesystem::path(rundir::kEstimateNpyFile).extension()) {
+      npy_.emplace(out, columns);
+    } else {
+      csv_.emplace(out, columns, comment, CsvWriterOptions{.background = true});
+    }
+  }
+  void row(std::span<const double> values) {
+    if (csv_) {
+      csv_->row(values);
+    } else {
+      npy_->row(values);
+    }
+  }
+  void commit() {
+    if (csv_) {
+      csv_->commit();
+    } else {
+      npy_->commit();
+    }
+  }
+
+ private:
+  std::optional<CsvWriter> csv_;
+  std::optional<rundir::NpyWriter> npy_;
 };
 }  // namespace
 
@@ -356,12 +401,12 @@ EstimateSummary estimate_run_directory(std::span<const std::filesystem::path> ru
   const std::string comment = fmt::format("iceload estimate --pipeline {}{}", pipeline->name(),
                                           request.smooth ? " --smooth" : "");
   // The causal pass writes the output, or (smoothing) a binary spool that the RTS pass rewrites.
-  std::optional<CsvWriter> writer;
+  std::optional<EstimateOutput> writer;
   std::optional<RowSpool> spool;
   if (request.smooth) {
-    spool.emplace(out.string() + ".causal", columns.size());
+    spool.emplace(columns.size());
   } else {
-    writer.emplace(out, columns, comment, CsvWriterOptions{.background = true});
+    writer.emplace(out, columns, comment);
   }
   std::vector<double> row;
   Vec6 ice_sum = Vec6::Zero();
@@ -393,7 +438,7 @@ EstimateSummary estimate_run_directory(std::span<const std::filesystem::path> ru
   if (spool) {
     // The pipeline's smoothing pass rewrites the causal rows into the output.
     spool->close();
-    CsvWriter final_writer(out, columns, comment, CsvWriterOptions{.background = true});
+    EstimateOutput final_writer(out, columns, comment);
     auto open_causal = [&]() { return spool->reader(); };
     std::array<size_t, 6> ice_column{};
     for (int i = 0; i < 6; ++i) {

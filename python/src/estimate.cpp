@@ -88,7 +88,7 @@ std::pair<Columns, Events> estimate(const EstimateArgs& a) {
   request.on_event = [&](double t, const std::string& message) { events.emplace_back(t, message); };
   std::optional<TempDir> temp;
   if (!a.output) temp.emplace();
-  const fs::path out = a.output ? fs::path(*a.output) : temp->path() / rundir::kEstimateFile;
+  const fs::path out = a.output ? fs::path(*a.output) : temp->path() / rundir::kEstimateNpyFile;
   estimate_run_directory(run_dirs, vessel, request, out);
   return {read_columns(out), std::move(events)};
 }

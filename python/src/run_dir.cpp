@@ -12,6 +12,7 @@
 #include "iceload/rundir/csv.hpp"
 #include "iceload/rundir/error.hpp"
 #include "iceload/rundir/layout.hpp"
+#include "iceload/rundir/npy.hpp"
 #include "iceload/rundir/utc.hpp"
 
 namespace py = pybind11;
@@ -21,6 +22,10 @@ namespace iceload::python {
 
 Columns read_columns(const fs::path& file) {
   if (!fs::exists(file)) throw InputError(fmt::format("{}: file not found", file.string()));
+  if (file.extension() == ".npy") {  // the binary estimate table (rundir/npy.hpp)
+    rundir::NpyTable t = rundir::read_npy_table(file);
+    return Columns{std::move(t.names), std::move(t.columns)};
+  }
   CsvOptions options;
   options.allow_nan = true;
   CsvReader reader(file, csv_header(file), options);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "iceload/estimator/quality.hpp"
+#include "iceload/rundir/csv.hpp"
+#include "iceload/rundir/npy.hpp"
 #include "iceload/rundir/table.hpp"
 #include "support/cli.hpp"
 #include "support/synthetic_run.hpp"
@@ -207,6 +209,47 @@ TEST_F(CliEstimate, KeepsPreviousEstimateOnFailure) {
   test::replace_in_file(dir_ / "sensors/wind.csv", "t,speed,angle", "t,speed,direction");
   EXPECT_EQ(test::run_cli("estimate -q " + dir_.string()).status, 1);
   EXPECT_EQ(test::read_file(dir_ / "estimate.csv"), good);  // loses nothing
+}
+
+}  // namespace
+}  // namespace iceload
+
+namespace iceload {
+namespace {
+
+// `-o FILE.npy`: the binary table holds the CSV's columns and the very same doubles (the CSV's
+// shortest round-trip text reads back exactly), causal and smoothed; a refused run leaves no .npy.
+TEST_F(CliEstimate, NpyOutputHoldsTheCsvsValues) {
+  for (const std::string mode :
+       {"--pipeline paper", "--pipeline aided", "--pipeline aided --smooth"}) {
+    const fs::path csv = dir_ / "e.csv", npy = dir_ / "e.npy";
+    ASSERT_EQ(
+        test::run_cli("estimate -q " + dir_.string() + " " + mode + " -o " + csv.string()).status,
+        0);
+    ASSERT_EQ(
+        test::run_cli("estimate -q " + dir_.string() + " " + mode + " -o " + npy.string()).status,
+        0);
+    const rundir::NpyTable table = rundir::read_npy_table(npy);
+    CsvOptions options;
+    options.allow_nan = true;
+    CsvReader reader(csv, csv_header(csv), options);
+    ASSERT_EQ(reader.columns(), table.names) << mode;
+    size_t row = 0;
+    for (; reader.next(); ++row) {
+      ASSERT_LT(row, table.columns[0].size());
+      for (size_t c = 0; c < table.names.size(); ++c) {
+        const double a = reader.value(c), b = table.columns[c][row];
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b)))
+            << mode << " " << table.names[c] << " row " << row << ": " << a << " vs " << b;
+      }
+    }
+    EXPECT_EQ(row, table.columns[0].size()) << mode;
+  }
+  const fs::path refused = dir_ / "refused.npy";
+  fs::remove(dir_ / "sensors/wind.csv");
+  EXPECT_EQ(test::run_cli("estimate -q " + dir_.string() + " -o " + refused.string()).status, 1);
+  EXPECT_FALSE(fs::exists(refused));
+  EXPECT_FALSE(fs::exists(refused.string() + ".tmp"));
 }
 
 }  // namespace

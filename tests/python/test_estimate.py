@@ -33,6 +33,26 @@ def test_equal_to_the_command(example_run, tmp_path, pipeline, smooth):
     assert not (example_run / "estimate.csv").exists()  # nothing written into the run
 
 
+@pytest.mark.parametrize("pipeline,smooth", [("paper", False), ("aided", True)])
+def test_the_binary_table_is_numpys_and_the_csvs_numbers(example_run, tmp_path, pipeline, smooth):
+    # `-o estimate.npy`: numpy.load reads it as a structured array, mapped or not; the fields are
+    # the CSV's columns with the very same doubles; estimate(output=...npy) reads it back.
+    smooth_flag = ["--smooth"] if smooth else []
+    cli_csv, cli_npy = tmp_path / "cli.csv", tmp_path / "cli.npy"
+    run_cli("estimate", example_run, "-q", "--pipeline", pipeline, *smooth_flag, "-o", cli_csv)
+    run_cli("estimate", example_run, "-q", "--pipeline", pipeline, *smooth_flag, "-o", cli_npy)
+    table = np.load(cli_npy)
+    mapped = np.load(cli_npy, mmap_mode="r")
+    expected = parse_csv_text(cli_csv)
+    assert list(table.dtype.names) == list(expected)
+    assert_tables_equal({n: table[n] for n in table.dtype.names}, expected)
+    assert_tables_equal({n: np.asarray(mapped[n]) for n in mapped.dtype.names}, expected)
+    py_npy = tmp_path / "py.npy"
+    est = iceload.estimate(example_run, pipeline=pipeline, smooth=smooth, output=py_npy)
+    assert py_npy.read_bytes() == cli_npy.read_bytes()
+    assert_tables_equal(est, expected)
+
+
 def test_options_as_a_file_or_as_text(example_run, tmp_path):
     options = tmp_path / "options.toml"
     options.write_text(OPTIONS)
