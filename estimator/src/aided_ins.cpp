@@ -109,7 +109,9 @@ void AidedIns::flush_covariance() {
   Q.block<3, 3>(kVel, kPos).diagonal().setConstant(qa * dt * dt / 2.0);
   Q.block<3, 3>(kBa, kBa).diagonal().setConstant(opt_.accel_bias_walk * opt_.accel_bias_walk * dt);
   Q.block<3, 3>(kBg, kBg).diagonal().setConstant(opt_.gyro_bias_walk * opt_.gyro_bias_walk * dt);
-  P_ = Phi * P_ * Phi.transpose() + Q;
+  // Coefficient-based products: at 15 × 15, faster than Eigen's blocked (packing) kernel.
+  const Cov PhiP = Phi.lazyProduct(P_);
+  P_ = PhiP.lazyProduct(Phi.transpose()) + Q;
   P_ = 0.5 * (P_ + P_.transpose());
   add_node(Phi);
   pending_dt_ = 0.0;
@@ -136,7 +138,8 @@ double AidedIns::update(const Eigen::Matrix<double, M, 1>& residual,
   const Eigen::Matrix<double, N, M> K = llt.solve(HP).transpose();
   // Joseph form keeps P symmetric and positive.
   const Cov IKH = Cov::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+  const Cov IKHP = IKH.lazyProduct(P_);
+  P_ = IKHP.lazyProduct(IKH.transpose()) + K * R * K.transpose();
   const ErrorState dx = K * residual;
   inject(dx);
   if (keep_history_) {
@@ -153,10 +156,14 @@ void AidedIns::inject(const Eigen::Matrix<double, N, 1>& dx) {
   p_n_ += dx.segment<3>(kPos);
   b_a_ += dx.segment<3>(kBa);
   b_g_ += dx.segment<3>(kBg);
-  // Reset of the attitude error's covariance to the new nominal attitude (Solà eq. 287).
-  Cov G = Cov::Identity();
-  G.block<3, 3>(kTheta, kTheta) -= 0.5 * skew(dtheta);
-  P_ = G * P_ * G.transpose();
+  // Reset of the attitude error's covariance to the new nominal attitude (Solà eq. 287):
+  // P ← G P Gᵀ with G the identity but for G_θθ = I − ½[δθ]×, so only the attitude rows and
+  // columns change.
+  const Mat3 G = Mat3::Identity() - 0.5 * skew(dtheta);
+  const Eigen::Matrix<double, 3, N> rows = G * P_.middleRows<3>(kTheta);
+  P_.middleRows<3>(kTheta) = rows;
+  const Eigen::Matrix<double, N, 3> cols = P_.middleCols<3>(kTheta) * G.transpose();
+  P_.middleCols<3>(kTheta) = cols;
 }
 
 double AidedIns::update_gnss(const Vec3& p_ant_n, const Vec3& l_b, double dt_back, double gate,

@@ -314,28 +314,37 @@ struct CsvWriter::RowFormatter {
   }
 };
 
-// The writer's thread: blocks of rows (their values and widths) in, their text onto the file.
+// The writer's threads: blocks of rows (their values and widths) in, their text onto the file.
+// Two threads format alternate blocks, each with a formatter of its own (its repeat cache only
+// saves work: the text of a value is the same whatever the cache holds), and write them in the
+// order they were handed over.
 struct CsvWriter::Background {
   struct Block {
     std::vector<double> values;
     std::vector<std::uint32_t> widths;
+    std::uint64_t seq = 0;  // its place in the file
   };
-  static constexpr size_t kRowsPerBlock = 4096, kBlocksHeld = 4;
+  static constexpr size_t kRowsPerBlock = 4096, kBlocksHeld = 4, kThreads = 2;
 
-  explicit Background(std::FILE* out) : file(out), thread([this] { run(); }) {}
+  explicit Background(std::FILE* out) : file(out) {
+    for (size_t k = 0; k < kThreads; ++k)
+      threads.emplace_back([this] { run(); });
+  }
   ~Background() {
     {
       std::lock_guard lock(mutex);
       stop = true;
     }
     changed.notify_all();
-    thread.join();
+    for (std::thread& t : threads)
+      t.join();
   }
   // Hands the current block over, waiting while kBlocksHeld are queued.
   void submit() {
     if (current.widths.empty()) return;
     std::unique_lock lock(mutex);
     changed.wait(lock, [&] { return queue.size() < kBlocksHeld; });
+    current.seq = handed++;
     queue.push_back(std::move(current));
     // A written block back, its capacity kept (no reallocation, no fresh pages per block).
     if (!spare.empty()) {
@@ -350,9 +359,10 @@ struct CsvWriter::Background {
   void drain() {
     submit();
     std::unique_lock lock(mutex);
-    changed.wait(lock, [&] { return queue.empty() && !busy; });
+    changed.wait(lock, [&] { return written == handed; });
   }
   void run() {
+    RowFormatter formatter;
     std::string text;
     while (true) {
       Block block;
@@ -362,7 +372,6 @@ struct CsvWriter::Background {
         if (queue.empty()) return;
         block = std::move(queue.front());
         queue.pop_front();
-        busy = true;
       }
       changed.notify_all();
       text.resize(block.values.size() * 25 + block.widths.size());
@@ -372,12 +381,17 @@ struct CsvWriter::Background {
         out = formatter.format(std::span<const double>(block.values.data() + at, w), out);
         at += w;
       }
+      // Its turn: every block before it on the file.
+      {
+        std::unique_lock lock(mutex);
+        changed.wait(lock, [&] { return written == block.seq; });
+      }
       std::fwrite(text.data(), 1, static_cast<size_t>(out - text.data()), file);
       block.values.clear();
       block.widths.clear();
       {
         std::lock_guard lock(mutex);
-        busy = false;
+        ++written;
         spare.push_back(std::move(block));
       }
       changed.notify_all();
@@ -385,14 +399,14 @@ struct CsvWriter::Background {
   }
 
   std::FILE* file;
-  RowFormatter formatter;
   Block current;
   std::mutex mutex;
   std::condition_variable changed;
   std::deque<Block> queue;
-  std::vector<Block> spare;  // written blocks, emptied, for submit() to reuse
-  bool busy = false, stop = false;
-  std::thread thread;  // last: started once the rest is built
+  std::vector<Block> spare;               // written blocks, emptied, for submit() to reuse
+  std::uint64_t handed = 0, written = 0;  // blocks handed over, and of them on the file
+  bool stop = false;
+  std::vector<std::thread> threads;  // last: started once the rest is built
 };
 
 CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns,
