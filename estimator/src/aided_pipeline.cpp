@@ -121,25 +121,40 @@ AidedPipeline::AidedPipeline(const VesselParams& vessel, const PipelineOptions& 
   }
 }
 
+AidedPipeline::LoadFrame AidedPipeline::load_frame(const Vec3& euler) const {
+  return {R_nb_from_euler(euler), T_euler(euler), wind_load(vessel_, wind_->speed, wind_->angle)};
+}
+
 AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Vec3& alpha_b,
                                                        const Vec3& v_b, const Vec3& omega_b,
                                                        const Vec3& euler) const {
+  return planar_loads(a_b, alpha_b, v_b, omega_b, euler, load_frame(euler));
+}
+
+AidedPipeline::PlanarLoads AidedPipeline::planar_loads(const Vec3& a_b, const Vec3& alpha_b,
+                                                       const Vec3& v_b, const Vec3& omega_b,
+                                                       const Vec3& euler, const LoadFrame& frame,
+                                                       bool inertia_only) const {
   // The hydrodynamics and the propellers see the velocity through the water, and so do the
   // added-mass terms: in a uniform current ν̇_r = a_b − ω × v_r (Fossen (10.1): M_A ν̇_r +
   // C_A(ν_r) ν_r), so Newton's left-hand side is newton_inertia_load at v_r.
-  const Vec3 v_r = v_b - R_nb_from_euler(euler).transpose() * current_n_;
-  const double u = v_r.x(), v = v_r.y();
-  const double psi_dot = (T_euler(euler) * omega_b).z();
+  const Vec3 v_r = v_b - frame.R_nb.transpose() * current_n_;
   const Vec6 inertia = newton_inertia_load(body_, a_b, alpha_b, v_r, omega_b);
+  PlanarLoads L;
+  L.inertia = Vec4(inertia(0), inertia(1), inertia(3), inertia(5));
+  if (inertia_only) {
+    L.prop = L.hydro = L.wind = Vec4::Zero();
+    return L;
+  }
+  const double u = v_r.x(), v = v_r.y();
+  const double psi_dot = (frame.T * omega_b).z();
   const Vec3 prop = propulsion_load(vessel_, bseries_, propulsion_->state, u).tau;
   const Vec3 hydro = hydrodynamic_load(vessel_, u, v, psi_dot);
-  const Vec3 wind = wind_load(vessel_, wind_->speed, wind_->angle);
+  const Vec3& wind = frame.wind;
   // Roll ([seakeeping]): restoring and damping go with the hydrodynamic loads.
   const RollMoments roll = vessel_.seakeeping.present
                                ? roll_moments(vessel_, euler.x(), omega_b.x(), prop.y(), wind.y())
                                : RollMoments{};
-  PlanarLoads L;
-  L.inertia = Vec4(inertia(0), inertia(1), inertia(3), inertia(5));
   L.prop = Vec4(prop.x(), prop.y(), roll.prop, prop.z());
   L.hydro = Vec4(hydro.x(), hydro.y(), roll.restoring + roll.damping, hydro.z());
   L.wind = Vec4(wind.x(), wind.y(), roll.wind, wind.z());
@@ -188,7 +203,8 @@ AidedPipeline::LoadJacobians AidedPipeline::load_jacobians(
     const Mat3& R_nb, const Eigen::Matrix<double, 3, AidedIns::N>& da_b) const {
   using Mat4x9 = Eigen::Matrix<double, 4, 9>;
   Mat4x9 d_inertia, d_prop, d_hydro;
-  const double h[3] = {1e-4, 1e-4, 1e-6};  // m/s², m/s, rad/s
+  const double h[3] = {1e-4, 1e-4, 1e-6};     // m/s², m/s, rad/s
+  const LoadFrame frame = load_frame(euler);  // the attitude is not perturbed
   for (int c = 0; c < 9; ++c) {
     Vec3 a_p = a_b, a_m = a_b, v_p = v_b, v_m = v_b, w_p = omega_b, w_m = omega_b;
     const int group = c / 3, axis = c % 3;
@@ -196,8 +212,10 @@ AidedPipeline::LoadJacobians AidedPipeline::load_jacobians(
     Vec3& xm = group == 0 ? a_m : (group == 1 ? v_m : w_m);
     xp(axis) += h[group];
     xm(axis) -= h[group];
-    const PlanarLoads Lp = planar_loads(a_p, alpha_b, v_p, w_p, euler);
-    const PlanarLoads Lm = planar_loads(a_m, alpha_b, v_m, w_m, euler);
+    // Only the inertia load depends on the acceleration (the others' columns are zero).
+    const bool inertia_only = group == 0;
+    const PlanarLoads Lp = planar_loads(a_p, alpha_b, v_p, w_p, euler, frame, inertia_only);
+    const PlanarLoads Lm = planar_loads(a_m, alpha_b, v_m, w_m, euler, frame, inertia_only);
     d_inertia.col(c) = (Lp.inertia - Lm.inertia) / (2.0 * h[group]);
     d_prop.col(c) = (Lp.prop - Lm.prop) / (2.0 * h[group]);
     d_hydro.col(c) = (Lp.hydro - Lm.hydro) / (2.0 * h[group]);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <cstring>
 #include <deque>
 #include <mutex>
 #include <thread>
@@ -161,30 +162,78 @@ CsvReader::CsvReader(std::unique_ptr<std::istream> in, std::filesystem::path nam
     }
   }
   values_.assign(names_.size(), 0.0);
+  first_column_.assign(header.size(), -1);
+  next_column_.assign(names_.size(), -1);
+  for (size_t c = names_.size(); c-- > 0;) {
+    const auto f = static_cast<size_t>(field_of_[c]);
+    next_column_[c] = first_column_[f];
+    first_column_[f] = static_cast<int>(c);
+  }
+  const std::streamoff at = in_->tellg();
+  base_ = at > 0 ? static_cast<std::uint64_t>(at) : 0;
+}
+
+bool CsvReader::read_line(std::string_view& line) {
+  constexpr size_t kChunk = size_t{1} << 18;
+  while (true) {
+    const char* begin = chunk_.data() + chunk_at_;
+    const void* nl =
+        chunk_at_ < chunk_end_ ? std::memchr(begin, '\n', chunk_end_ - chunk_at_) : nullptr;
+    if (nl) {
+      const size_t length = static_cast<size_t>(static_cast<const char*>(nl) - begin);
+      line = std::string_view(begin, length);
+      chunk_at_ += length + 1;
+      return true;
+    }
+    // No whole line left: the rest to the front, then more of the stream (a longer line than
+    // the chunk grows it).
+    const size_t rest = chunk_end_ - chunk_at_;
+    if (chunk_.size() < kChunk) chunk_.resize(kChunk);
+    if (rest == chunk_.size()) chunk_.resize(2 * chunk_.size());
+    std::memmove(chunk_.data(), chunk_.data() + chunk_at_, rest);
+    chunk_at_ = 0;
+    chunk_end_ = rest;
+    size_t got = 0;
+    if (*in_) {
+      in_->read(chunk_.data() + rest, static_cast<std::streamsize>(chunk_.size() - rest));
+      got = static_cast<size_t>(in_->gcount());
+    }
+    stream_bytes_ += got;
+    chunk_end_ += got;
+    if (got == 0) {  // the end: a last line without its newline, or nothing
+      if (rest == 0) return false;
+      line = std::string_view(chunk_.data(), rest);
+      chunk_at_ = chunk_end_;
+      return true;
+    }
+  }
 }
 
 bool CsvReader::next() {
-  while (std::getline(*in_, line_)) {
+  std::string_view raw;
+  while (read_line(raw)) {
     ++line_no_;
-    const std::string_view s = trim(line_);
+    const std::string_view s = trim(raw);
     if (s.empty() || s.front() == '#') continue;
     std::vector<double>& v = values_;
     int found = 0;
     const int n = split(s, [&](int f, std::string_view text) {
-      for (size_t c = 0; c < field_of_.size(); ++c) {
-        if (field_of_[c] != f) continue;
+      if (f >= header_fields_) return;  // a long row: refused below
+      for (int c = first_column_[static_cast<size_t>(f)]; c >= 0;
+           c = next_column_[static_cast<size_t>(c)]) {
+        const auto k = static_cast<size_t>(c);
         double x;
         if (!parse_double(text, x)) {
           if (const std::string quirk = quirk_of(text); !quirk.empty())
             throw InputError(fmt::format("{}:{}: {}", path_.string(), line_no_, quirk));
           throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path_.string(),
-                                       line_no_, names_[c], text));
+                                       line_no_, names_[k], text));
         }
         if (!options_.allow_nan && !std::isfinite(x)) {
           throw InputError(fmt::format("{}:{}: column '{}': value is {}", path_.string(), line_no_,
-                                       names_[c], text));
+                                       names_[k], text));
         }
-        v[c] = x;
+        v[k] = x;
         ++found;
       }
     });
@@ -307,7 +356,9 @@ struct CsvWriter::RowFormatter {
         length[i] = static_cast<std::uint8_t>(end - text[i].data());
         bits[i] = b;
       }
-      out = std::copy_n(text[i].data(), length[i], out);
+      // All 24 bytes at once (the caller's buffer has 25 per value), then the length on.
+      std::memcpy(out, text[i].data(), 24);
+      out += length[i];
     }
     *out++ = '\n';
     return out;

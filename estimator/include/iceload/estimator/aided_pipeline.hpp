@@ -133,6 +133,16 @@ class AidedPipeline final : public Pipeline {
   void apply_aiding(double t);
   PlanarLoads planar_loads(const Vec3& a_b, const Vec3& alpha_b, const Vec3& v_b,
                            const Vec3& omega_b, const Vec3& euler) const;
+  // What planar_loads needs of the attitude and the wind alone, made once for the Jacobians'
+  // many evaluations at one attitude; `inertia_only`: the other loads left zero.
+  struct LoadFrame {
+    Mat3 R_nb, T;  // R_nb(Θ) and T(Θ)
+    Vec3 wind;     // the wind load
+  };
+  LoadFrame load_frame(const Vec3& euler) const;
+  PlanarLoads planar_loads(const Vec3& a_b, const Vec3& alpha_b, const Vec3& v_b,
+                           const Vec3& omega_b, const Vec3& euler, const LoadFrame& frame,
+                           bool inertia_only = false) const;
   // `da_b` = ∂a_b/∂δx at the INS attitude (AidedIns::a_b_jacobian).
   LoadJacobians load_jacobians(const Vec3& a_b, const Vec3& alpha_b, const Vec3& v_b,
                                const Vec3& omega_b, const Vec3& euler, const Mat3& R_nb,

@@ -45,7 +45,9 @@ class CsvReader {
   double time() const { return values_[time_index_]; }
   int line() const { return line_no_; }
   // Bytes consumed so far (for progress reporting).
-  double bytes_read() { return static_cast<double>(in_->tellg()); }
+  double bytes_read() const {
+    return static_cast<double>(base_ + stream_bytes_ - (chunk_end_ - chunk_at_));
+  }
   const std::filesystem::path& path() const { return path_; }
   const std::vector<std::string>& columns() const { return names_; }
 
@@ -55,13 +57,20 @@ class CsvReader {
   CsvOptions options_;
   std::vector<std::string> names_;
   std::vector<int> field_of_;  // field index of each requested column
+  // The requested columns of each field: first_column_[f], then next_column_[c] (−1: none).
+  std::vector<int> first_column_, next_column_;
   std::vector<double> values_;
   size_t time_index_ = 0;
   int line_no_ = 0;
   int header_fields_ = 0;
   double last_t_ = 0.0;
   bool have_row_ = false;
-  std::string line_;
+  std::string line_;  // the header's
+  // The rows' text, read from the stream in large chunks and split in place.
+  bool read_line(std::string_view& line);
+  std::vector<char> chunk_;
+  size_t chunk_at_ = 0, chunk_end_ = 0;
+  std::uint64_t base_ = 0, stream_bytes_ = 0;  // the header's bytes; the chunks' so far
 };
 
 // A CsvReader on a thread of its own, a few blocks of rows ahead of its caller: the same rows in
