@@ -286,53 +286,62 @@ std::vector<std::string> csv_header(std::istream& in, const std::filesystem::pat
 }
 
 char* format_shortest(double v, char* out) {
+  // Composed in a scratch buffer with fixed-size copies (no variable-length memmove per
+  // field), then its 24 bytes at `out` at once.
+  char scratch[64];
+  char* p = scratch;
   const auto bits = std::bit_cast<std::uint64_t>(v);
-  if (bits >> 63) *out++ = '-', v = -v;
+  if (bits >> 63) *p++ = '-', v = -v;
   if ((bits & 0x7ff0000000000000ull) == 0x7ff0000000000000ull) {
-    const char* text = (bits & 0x000fffffffffffffull) ? "nan" : "inf";
-    return std::copy(text, text + 3, out);
-  }
-  // the shortest digits that round-trip (Dragonbox, as fmt finds them), then fmt's layout
-  const auto dec = fmt::detail::dragonbox::to_decimal(v);
-  char digits[20];
-  const int n = fmt::detail::count_digits(dec.significand);
-  fmt::detail::format_decimal(digits, dec.significand, n);  // two digits per division
-  const char* first = digits;
-  const int exponent = dec.exponent, output_exp = exponent + n - 1;
-  if (output_exp < -4 || output_exp >= 16) {
-    // d[.ddd]e±XX
-    *out++ = first[0];
-    if (n > 1) {
-      *out++ = '.';
-      out = std::copy(first + 1, first + n, out);
+    std::memcpy(p, (bits & 0x000fffffffffffffull) ? "nan" : "inf", 3);
+    p += 3;
+  } else {
+    // the shortest digits that round-trip (Dragonbox, as fmt finds them), then fmt's layout
+    const auto dec = fmt::detail::dragonbox::to_decimal(v);
+    char digits[40] = {};  // 17 digits at most; the rest lets a copy of 20 run past them
+    const int n = fmt::detail::count_digits(dec.significand);
+    fmt::detail::format_decimal(digits, dec.significand, n);  // two digits per division
+    const int exponent = dec.exponent, output_exp = exponent + n - 1;
+    if (output_exp < -4 || output_exp >= 16) {
+      // d[.ddd]e±XX
+      *p++ = digits[0];
+      if (n > 1) {
+        *p++ = '.';
+        std::memcpy(p, digits + 1, 20);
+        p += n - 1;
+      }
+      *p++ = 'e';
+      int e = output_exp;
+      *p++ = e < 0 ? '-' : '+';
+      if (e < 0) e = -e;
+      if (e >= 100) {
+        if (e >= 1000) *p++ = static_cast<char>('0' + e / 1000);
+        *p++ = static_cast<char>('0' + e / 100 % 10);
+        e %= 100;
+      }
+      *p++ = static_cast<char>('0' + e / 10);
+      *p++ = static_cast<char>('0' + e % 10);
+    } else if (exponent >= 0) {  // 1234e5 → 123400000 (at most 15 zeros: output_exp < 16)
+      std::memcpy(p, digits, 20);
+      p += n;
+      std::memset(p, '0', 16);
+      p += exponent;
+    } else if (exponent + n > 0) {  // 1234e-2 → 12.34
+      const int whole = exponent + n;
+      std::memcpy(p, digits, 20);
+      p += whole;
+      *p++ = '.';
+      std::memcpy(p, digits + whole, 20);
+      p += n - whole;
+    } else {  // 1234e-6 → 0.001234 (at most 3 zeros: output_exp ≥ −4)
+      std::memcpy(p, "0.000", 5);
+      p += 2 - (exponent + n);
+      std::memcpy(p, digits, 20);
+      p += n;
     }
-    *out++ = 'e';
-    int e = output_exp;
-    *out++ = e < 0 ? '-' : '+';
-    if (e < 0) e = -e;
-    if (e >= 100) {
-      if (e >= 1000) *out++ = static_cast<char>('0' + e / 1000);
-      *out++ = static_cast<char>('0' + e / 100 % 10);
-      e %= 100;
-    }
-    *out++ = static_cast<char>('0' + e / 10);
-    *out++ = static_cast<char>('0' + e % 10);
-    return out;
   }
-  if (exponent >= 0) {  // 1234e5 → 123400000
-    out = std::copy(first, first + n, out);
-    return std::fill_n(out, exponent, '0');
-  }
-  if (exponent + n > 0) {  // 1234e-2 → 12.34
-    out = std::copy(first, first + exponent + n, out);
-    *out++ = '.';
-    return std::copy(first + exponent + n, first + n, out);
-  }
-  // 1234e-6 → 0.001234
-  *out++ = '0';
-  *out++ = '.';
-  out = std::fill_n(out, -(exponent + n), '0');
-  return std::copy(first, first + n, out);
+  std::memcpy(out, scratch, 24);
+  return out + (p - scratch);
 }
 
 // Rows' text, column by column: a value equal (bit for bit) to the one above it in its column
@@ -480,6 +489,10 @@ CsvWriter::~CsvWriter() = default;  // the thread joined before the file is clos
 void CsvWriter::row(std::span<const double> values) {
   if (background_) {
     Background::Block& b = background_->current;
+    if (b.widths.capacity() == 0) {  // a new block: its room once (no growth, no page faults)
+      b.values.reserve(Background::kRowsPerBlock * values.size());
+      b.widths.reserve(Background::kRowsPerBlock);
+    }
     b.values.insert(b.values.end(), values.begin(), values.end());
     b.widths.push_back(static_cast<std::uint32_t>(values.size()));
     if (b.widths.size() >= Background::kRowsPerBlock) background_->submit();

@@ -109,8 +109,9 @@ std::vector<std::string> csv_header(std::istream& in, const std::filesystem::pat
 
 // The text CsvWriter writes for a number: the shortest digits that read back to the same double,
 // laid out as fmt's "{}" (fixed for exponents in [−4, 16), else d.ddde±XX; "nan", "inf"): at most
-// 24 characters at `out`; returns their end. fmt's own formatting, without its general machinery
-// (a third of the cost of a large CSV): the same text (tests/rundir/test_csv_threads.cpp).
+// 24 characters at `out` (24 bytes are written: the text, then filler); returns its end. fmt's own
+// formatting, without its general machinery (a third of the cost of a large CSV): the same text
+// (tests/rundir/test_csv_threads.cpp).
 char* format_shortest(double v, char* out);
 
 struct CsvWriterOptions {
