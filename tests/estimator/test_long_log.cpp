@@ -15,7 +15,22 @@
 namespace iceload {
 namespace {
 
+// Under AddressSanitizer the peak measures its shadow memory and quarantine (256 MiB of freed
+// blocks held back), not the program's: the bound is checked in the plain builds only.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST(LongLog, TwoHoursSmoothedInFlatMemory) {
+  if (kSanitized) GTEST_SKIP() << "peak memory under AddressSanitizer is its own";
   const std::filesystem::path dir = test::fresh_dir("run");
   test::SyntheticOptions so;
   so.duration = 7200.0;
