@@ -254,3 +254,34 @@ TEST_F(CliEstimate, NpyOutputHoldsTheCsvsValues) {
 
 }  // namespace
 }  // namespace iceload
+
+namespace iceload {
+namespace {
+
+// The bundled example told its own noise (its options.toml) raises no flag under the aided
+// pipeline, causal or smoothed: every row's quality is 0. Left at the defaults (noise 3.3 times
+// quieter than the example's) the fault detection flags most rows, as it should.
+TEST(BundledExample, ToldItsNoiseTheAidedPipelineFlagsNothing) {
+  const fs::path example = fs::path(ICELOAD_SOURCE_DIR) / "scenarios/examples/analytic_transit";
+  const fs::path out = test::fresh_dir("out") / "estimate.csv";
+  auto flagged = [&](const std::string& extra) {
+    const test::CliResult r = test::run_cli("estimate -q " + example.string() +
+                                            " --pipeline aided -o " + out.string() + extra);
+    EXPECT_EQ(r.status, 0) << r.output;
+    const rundir::Table t = rundir::read_table(out, {"t", "quality"});
+    long n = 0;
+    for (double q : t.at("quality"))
+      n += q != 0.0 ? 1 : 0;
+    return std::pair<long, size_t>(n, t.rows());
+  };
+  const std::string told = " --options " + (example / "options.toml").string();
+  for (const std::string& mode : {told, told + " --smooth"}) {
+    const auto [n, rows] = flagged(mode);
+    EXPECT_EQ(n, 0) << mode << ": " << n << " of " << rows << " rows flagged";
+  }
+  const auto [n, rows] = flagged("");
+  EXPECT_GT(n, static_cast<long>(rows) / 2) << "the defaults should find the example too noisy";
+}
+
+}  // namespace
+}  // namespace iceload
