@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "iceload/rundir/error.hpp"
+
 namespace iceload {
 
 SpoolFile::SpoolFile() {
@@ -17,7 +19,7 @@ SpoolFile::SpoolFile() {
   dir_ = std::filesystem::temp_directory_path(ec);
   if (ec) {
     const char* tmpdir = std::getenv("TMPDIR");
-    throw std::runtime_error(fmt::format(
+    throw InputError(fmt::format(
         "{}: not a directory; the smoother's history needs a temporary directory (set TMPDIR)",
         tmpdir ? tmpdir : "/tmp"));
   }
@@ -29,8 +31,8 @@ SpoolFile::SpoolFile() {
     if (fd_ >= 0) ::unlink(name.c_str());
   }
   if (fd_ < 0)
-    throw std::runtime_error(fmt::format("{}: cannot create the smoother's temporary file: {}",
-                                         dir_.string(), std::strerror(errno)));
+    throw InputError(fmt::format("{}: cannot create the smoother's temporary file: {}",
+                                 dir_.string(), std::strerror(errno)));
 }
 
 SpoolFile::~SpoolFile() {
@@ -55,7 +57,7 @@ void SpoolFile::write(const void* data, size_t bytes, std::uint64_t offset) {
     const ssize_t n = ::pwrite(fd_, p, bytes, static_cast<off_t>(offset));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0)
-      throw std::runtime_error(fmt::format(
+      throw InputError(fmt::format(
           "{}: writing the smoother's temporary file failed (disk full? set TMPDIR): {}",
           dir_.string(), std::strerror(errno)));
     p += n, bytes -= static_cast<size_t>(n), offset += static_cast<std::uint64_t>(n);

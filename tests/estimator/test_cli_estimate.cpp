@@ -285,3 +285,25 @@ TEST(BundledExample, ToldItsNoiseTheAidedPipelineFlagsNothing) {
 
 }  // namespace
 }  // namespace iceload
+
+namespace iceload {
+namespace {
+
+// The smoother's history needs a temporary directory: without one the command says so (naming
+// it and TMPDIR), exits 1 and writes nothing.
+TEST_F(CliEstimate, SmoothingWithoutATemporaryDirectoryIsRefused) {
+  const fs::path out = dir_ / "smoothed.csv", said = dir_ / "said.txt";
+  const std::string cmd = "TMPDIR=/nonexistent/iceload-tmp " + std::string(ICELOAD_CLI) +
+                          " estimate -q " + dir_.string() + " --pipeline aided --smooth -o " +
+                          out.string() + " > " + said.string() + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  const std::string output = test::read_file(said);
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 1) << output;
+  EXPECT_NE(output.find("/nonexistent/iceload-tmp"), std::string::npos) << output;
+  EXPECT_NE(output.find("TMPDIR"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+}
+
+}  // namespace
+}  // namespace iceload

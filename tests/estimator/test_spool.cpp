@@ -13,6 +13,7 @@
 
 #include "iceload/estimator/load_filter.hpp"
 #include "iceload/estimator/spool.hpp"
+#include "iceload/rundir/error.hpp"
 
 namespace iceload {
 namespace {
@@ -122,7 +123,7 @@ TEST(Spool, AnUnusableTemporaryDirectoryIsAClearError) {
   try {
     s.push_back(make(2));
     FAIL() << "expected an error";
-  } catch (const std::exception& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/iceload-tmp"), std::string::npos)
         << e.what();
   }

@@ -20,8 +20,8 @@
 
 namespace iceload {
 
-// Bytes at offsets of an unlinked temporary file. Failures (no space, no temporary directory)
-// throw std::runtime_error naming the directory.
+// Bytes at offsets of an unlinked temporary file. No usable temporary directory or no space is
+// an InputError naming the directory (the user's to fix: TMPDIR); a failed read, runtime_error.
 class SpoolFile {
  public:
   SpoolFile();
