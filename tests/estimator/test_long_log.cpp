@@ -32,15 +32,8 @@ constexpr bool kSanitized = false;
 TEST(LongLog, TwoHoursSmoothedInFlatMemory) {
   if (kSanitized) GTEST_SKIP() << "peak memory under AddressSanitizer is its own";
   const std::filesystem::path dir = test::fresh_dir("run");
-  test::SyntheticOptions so;
-  so.duration = 7200.0;
-  so.sigma_accel = 6.0e-3;
-  so.sigma_gyro = 1.2e-3;
-  so.sigma_gnss = 0.5;
-  so.sigma_heading = 0.1 * kDegToRad;
-  so.propulsion.rpm = {135.0, 135.0};
   const test::AnalyticTrajectory traj;
-  test::SyntheticRun(traj, oden_vessel(), so).write_run_dir(dir);
+  test::SyntheticRun(traj, oden_vessel(), test::long_log_options(7200.0)).write_run_dir(dir);
 
   const test::CliRusage startup = test::run_cli_rusage({"--version"});
   ASSERT_EQ(startup.status, 0);

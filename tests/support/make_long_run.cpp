@@ -1,9 +1,8 @@
 // Writes a long synthetic run directory for the logs-of-days benchmark (tools/bench_long_log.sh,
 // docs/performance.md): the analytic steady turn with roll, pitch and heave of the bundled
-// example, continuous for any length (no concatenation, no jump), with the noise of the MEMS
-// grade the aided pipeline's defaults assume (6 mm/s² and 1.2 mrad/s per sample, GNSS 0.5 m,
-// gyrocompass 0.1°), Oden's vessel.toml. Memory is flat: rows are written as they are made.
-// Usage: make_long_run DIR SECONDS
+// example, continuous for any length (no concatenation, no jump), with the noise of
+// long_log_options (synthetic_run.hpp), Oden's vessel.toml. Memory is flat: rows are written as
+// they are made. Usage: make_long_run DIR SECONDS
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -22,14 +21,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "make_long_run: SECONDS must be a positive number, not '%s'\n", argv[2]);
     return 2;
   }
-  test::SyntheticOptions so;
-  so.duration = seconds;
-  so.sigma_accel = 6.0e-3;
-  so.sigma_gyro = 1.2e-3;
-  so.sigma_gnss = 0.5;
-  so.sigma_heading = 0.1 * kDegToRad;
-  so.propulsion.rpm = {135.0, 135.0};
   const test::AnalyticTrajectory traj;
-  test::SyntheticRun(traj, oden_vessel(), so).write_run_dir(argv[1]);
+  test::SyntheticRun(traj, oden_vessel(), test::long_log_options(seconds)).write_run_dir(argv[1]);
   return 0;
 }

@@ -31,6 +31,20 @@ struct SyntheticOptions {
   uint64_t seed = 1;
 };
 
+// The long logs of the logs-of-days benchmark and test (make_long_run, LongLog): the noise of the
+// MEMS grade the aided pipeline's defaults assume (6 mm/s² and 1.2 mrad/s per sample, GNSS 0.5 m,
+// gyrocompass 0.1°), propellers at 135 rpm.
+inline SyntheticOptions long_log_options(double seconds) {
+  SyntheticOptions so;
+  so.duration = seconds;
+  so.sigma_accel = 6.0e-3;
+  so.sigma_gyro = 1.2e-3;
+  so.sigma_gnss = 0.5;
+  so.sigma_heading = 0.1 * kDegToRad;
+  so.propulsion.rpm = {135.0, 135.0};
+  return so;
+}
+
 class SyntheticRun {
  public:
   SyntheticRun(const AnalyticTrajectory& traj, const VesselParams& vessel, SyntheticOptions o)

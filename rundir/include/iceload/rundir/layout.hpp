@@ -38,7 +38,8 @@ inline constexpr const char* kTruthVesselFile = "truth/vessel.toml";  // the sim
 inline constexpr const char* kTruthShipFile = "truth/ship.toml";  // the independent truth's physics
 inline constexpr const char* kImuMountingFile = "truth/imu_mounting.toml";
 inline constexpr const char* kEstimateFile = "estimate.csv";
-inline constexpr const char* kEstimateNpyFile = "estimate.npy";  // `-o estimate.npy`: rundir/npy.hpp
+inline constexpr const char* kEstimateNpyFile =
+    "estimate.npy";  // `-o estimate.npy`: rundir/npy.hpp
 inline constexpr const char* kMetricsFile = "metrics.json";
 inline constexpr const char* kScenarioFile = "scenario.toml";  // closed loop: a copy of the input
 inline constexpr const char* kSceneDir = "scene";              // rundir/scene.hpp
