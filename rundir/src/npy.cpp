@@ -125,6 +125,10 @@ NpyTable read_npy_table(const std::filesystem::path& file) {
     throw InputError(fmt::format("{}: .npy header cut short", file.string()));
   const size_t header_len = len_bytes[0] | (size_t{len_bytes[1]} << 8) |
                             (size_t{len_bytes[2]} << 16) | (size_t{len_bytes[3]} << 24);
+  // The header's length against the file's before anything is allocated for it.
+  const std::uint64_t file_bytes = std::filesystem::file_size(file);
+  if (header_len > file_bytes - 8 - static_cast<std::uint64_t>(len_size))
+    throw InputError(fmt::format("{}: .npy header cut short", file.string()));
   std::string header(header_len, '\0');
   if (!in.read(header.data(), static_cast<std::streamsize>(header_len)))
     throw InputError(fmt::format("{}: .npy header cut short", file.string()));
@@ -176,7 +180,7 @@ NpyTable read_npy_table(const std::filesystem::path& file) {
                                                          : "shape"));
   // The data: rows × fields doubles, nothing more.
   const std::uint64_t data_at = static_cast<std::uint64_t>(in.tellg());
-  const std::uint64_t size = std::filesystem::file_size(file);
+  const std::uint64_t size = file_bytes;
   const size_t n = table.names.size();
   const std::uint64_t data_bytes = size - data_at;
   if (n == 0 || rows > data_bytes / (n * sizeof(double)) || data_bytes != rows * n * sizeof(double))

@@ -140,6 +140,9 @@ TEST(Npy, BrokenFilesAreRefusedByName) {
   fortran.replace(fortran.find("False"), 5, "True ");
   EXPECT_NE(refused("fortran.npy", fortran).find("fortran_order"), std::string::npos);
   EXPECT_NE(refused("cut.npy", bytes.substr(0, 30)).find("cut short"), std::string::npos);
+  // A header length beyond the file (fuzz_npy's finding: 2.4 GB asked of a 26-byte file).
+  std::string v3 = std::string("\x93NUMPY\x03\x00", 8) + std::string("\x8d\x92\x8b\x8d", 4) + "{'";
+  EXPECT_NE(refused("huge_header.npy", v3).find("cut short"), std::string::npos);
 }
 
 }  // namespace
