@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -165,7 +166,8 @@ NpyTable read_npy_table(const std::filesystem::path& file) {
       const std::string n = p.word();
       if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos)
         p.fail("key 'shape': not one row count");
-      rows = std::stoull(n);
+      if (std::from_chars(n.data(), n.data() + n.size(), rows).ec != std::errc())
+        p.fail("key 'shape': a row count beyond 64 bits");
       p.accept(',');
       p.expect(')');
       have_shape = true;

@@ -143,6 +143,9 @@ TEST(Npy, BrokenFilesAreRefusedByName) {
   // A header length beyond the file (fuzz_npy's finding: 2.4 GB asked of a 26-byte file).
   std::string v3 = std::string("\x93NUMPY\x03\x00", 8) + std::string("\x8d\x92\x8b\x8d", 4) + "{'";
   EXPECT_NE(refused("huge_header.npy", v3).find("cut short"), std::string::npos);
+  std::string huge_shape = bytes;
+  huge_shape.replace(huge_shape.find("(2,)"), 4, "(99999999999999999999999,)");
+  EXPECT_NE(refused("huge_shape.npy", huge_shape).find("64 bits"), std::string::npos);
 }
 
 }  // namespace
