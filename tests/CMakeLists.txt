@@ -25,6 +25,7 @@ iceload_add_test_suite(ingest_tests ${CMAKE_CURRENT_SOURCE_DIR}/ingest iceload::
 iceload_add_test_suite(live_tests ${CMAKE_CURRENT_SOURCE_DIR}/live iceload::live
   iceload::ingest iceload::nmea iceload::rundir iceload::estimator)
 iceload_add_test_suite(estimator_tests ${CMAKE_CURRENT_SOURCE_DIR}/estimator iceload::estimator)
+iceload_add_test_suite(design_tests ${CMAKE_CURRENT_SOURCE_DIR}/design iceload::design iceload::estimator)
 iceload_add_test_suite(identification_tests ${CMAKE_CURRENT_SOURCE_DIR}/identification
   iceload::identification)
 if(ICELOAD_BUILD_SIMULATOR)
