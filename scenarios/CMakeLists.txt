@@ -50,14 +50,15 @@ endif()
 
 file(GLOB ICELOAD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(NOT ICELOAD_BUILD_SIMULATOR)
-  list(FILTER ICELOAD_CLI_SOURCES EXCLUDE REGEX "cmd_(simulate|run|score|budget|ship)\\.cpp$")
+  list(FILTER ICELOAD_CLI_SOURCES EXCLUDE REGEX "cmd_(simulate|run|score|budget|ship|design)\\.cpp$")
 endif()
 add_executable(iceload ${ICELOAD_CLI_SOURCES})
 iceload_target_defaults(iceload)
 target_link_libraries(iceload PRIVATE iceload::estimator iceload::identification iceload::ingest iceload::live iceload::nmea iceload::render
   CLI11::CLI11 fmt::fmt)
 if(ICELOAD_BUILD_SIMULATOR)
-  target_link_libraries(iceload PRIVATE iceload::simulator iceload::scenarios)
+  target_link_libraries(iceload PRIVATE iceload::simulator iceload::scenarios iceload::design
+    nlohmann_json::nlohmann_json)
 
   target_compile_definitions(iceload PRIVATE ICELOAD_HAVE_SIMULATOR=1)
 endif()

@@ -21,6 +21,7 @@ void add_score_command(CLI::App& app);
 void add_budget_command(CLI::App& app);
 void add_ship_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
+void add_design_command(CLI::App& app);
 #endif
 
 }  // namespace iceload::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   iceload::cli::add_budget_command(app);
   iceload::cli::add_ship_command(app);
   iceload::cli::add_sweep_command(app);
+  iceload::cli::add_design_command(app);
 #endif
   try {
     app.parse(argc, argv);
