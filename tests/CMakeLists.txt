@@ -48,7 +48,8 @@ target_include_directories(make_long_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(make_long_run PRIVATE iceload::estimator)
 
 if(ICELOAD_BUILD_SIMULATOR)
-  iceload_add_test_suite(scenarios_tests ${CMAKE_CURRENT_SOURCE_DIR}/scenarios iceload::scenarios)
+  iceload_add_test_suite(scenarios_tests ${CMAKE_CURRENT_SOURCE_DIR}/scenarios iceload::scenarios
+    nlohmann_json::nlohmann_json)
   find_package(nlohmann_json 3 REQUIRED)  # the --compare test reads metrics.json
   iceload_add_test_suite(closed_loop_tests ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop iceload::scenarios
     nlohmann_json::nlohmann_json)
