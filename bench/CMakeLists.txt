@@ -6,6 +6,12 @@ iceload_target_defaults(bench_estimator)
 target_include_directories(bench_estimator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_estimator PRIVATE iceload::estimator benchmark::benchmark fmt::fmt)
 
+# --- design tool benchmarks (bench_design.cpp) ---
+add_executable(bench_design bench_design.cpp)
+iceload_target_defaults(bench_design)
+target_compile_definitions(bench_design PRIVATE ICELOAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_design PRIVATE iceload::design benchmark::benchmark fmt::fmt)
+
 # --- simulator benchmarks (bench_simulator.cpp) below ---
 
 # --- render benchmarks (bench_render.cpp) ---

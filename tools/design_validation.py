@@ -3,7 +3,10 @@
 # paper's short ice case, each simulated twice with the estimator's own truth model
 # ([truth] model = "estimator") — with the sensors' noise and noise-free — so that the noisy
 # estimate minus the noise-free one is the sensor-driven error the tool predicts; and once with
-# the independent truth, whose error against the truth is the model floor beside it.
+# the independent truth, whose error against the truth is the model floor beside it. The noise-
+# free mode also stills the wind's gusts, so the wind is steady in every run (then the two runs'
+# truths are identical, bit for bit), and the wind and propulsion sensors are exact: the tool
+# predicts the IMUs', GNSS's and gyrocompass's share.
 # Usage: /usr/bin/python3 tools/design_validation.py BUILD/scenarios/iceload OUT [SEEDS] [JOBS]
 # (Debian's python3-numpy, python3-scipy, python3-matplotlib). Prints the markdown tables and
 # writes OUT/design_validation.png and OUT/results.json.
@@ -53,6 +56,8 @@ heading = 180.0
 [wind]
 speed = 10.0
 direction = 290.0
+gust_sigma = 0.0
+direction_sigma = 0.0
 [ice]
 concentration = 0.7
 thickness_mean = 0.95
@@ -63,6 +68,12 @@ floe_size_max = 30.0
 grade = "{grade}"
 noise_free = {str(noise_free).lower()}
 origin = [81.3, 15.0, 0.0]
+wind_speed_sigma = 0.0
+wind_angle_sigma = 0.0
+rpm_sigma = 0.0
+pd_sigma = 0.0
+rudder_sigma = 0.0
+torque_sigma = 0.0
 [truth]
 model = "{truth}"
 [score]
@@ -84,8 +95,20 @@ def run(case):
         os.makedirs(os.path.join(OUT, "scenarios"), exist_ok=True)
         f = os.path.join(OUT, "scenarios", name + ".toml")
         open(f, "w").write(scenario(layout, seed, truth, clean))
-        subprocess.run([ICELOAD, "run", f, "--compare", "--no-report", "-o", d], check=True,
-                       stdout=subprocess.DEVNULL)
+        if len(LAYOUTS[layout][1]) >= 4:
+            subprocess.run([ICELOAD, "run", f, "--compare", "--no-report", "-o", d], check=True,
+                           stdout=subprocess.DEVNULL)
+        else:  # three IMUs: no paper pipeline, so no --compare; the aided pipeline causal and smoothed
+            for sub, extra in (("aided", []), ("smoothed", ["--smooth"])):
+                subprocess.run([ICELOAD, "run", f, "--pipeline", "aided", *extra, "--no-report",
+                                "-o", d + "_" + sub], check=True, stdout=subprocess.DEVNULL)
+                os.makedirs(os.path.join(d, "compare", sub), exist_ok=True)
+                for x in ("estimate.csv", "metrics.json"):
+                    os.replace(os.path.join(d + "_" + sub, x), os.path.join(d, "compare", sub, x))
+                if sub == "aided":
+                    for x in ("truth", "vessel.toml"):
+                        os.replace(os.path.join(d + "_" + sub, x), os.path.join(d, x))
+            open(os.path.join(d, "metrics.json"), "w").write("{}\n")
     return case, d
 
 

@@ -165,6 +165,8 @@ OptimizeResult optimize_layout(const DesignModel& model, const std::vector<Vec3>
       if (static_cast<int>(optima.size()) >= o.keep) break;
       if (seen.insert(n.first).second) optima.push_back(n);
     }
+    std::sort(optima.begin(), optima.end(),
+              [](const auto& x, const auto& y) { return x.second < y.second; });
   }
   for (const auto& [set, c] : optima) {
     if (static_cast<int>(result.ranking.size()) >= o.keep) break;

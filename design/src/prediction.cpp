@@ -86,6 +86,8 @@ std::vector<std::string> DesignModel::caveats() {
       "in turns and rolling, the centripetal terms, the scale-factor and cross-axis errors that "
       "multiply the motion): the prediction linearises about a straight, level transit",
       "the IMUs' misalignment left after calibration, lever-arm survey error, quantisation",
+      "the anemometer's and the propulsion sensors' noise (wind speed and angle, rpm, pitch, "
+      "rudder), which enter the told wind and propulsion loads directly",
       "the causal load filter's lag on the true ice load (a signal error, not a sensor error)",
       "the discrete GNSS and gyrocompass updates are taken as continuous corrections of the same "
       "mean gain (the filters' bandwidths are well below the update rates)"};
@@ -295,6 +297,10 @@ void DesignModel::build() {
   for (auto& b : fixed_paper_)
     for (auto& x : b) x.fill(0.0);
   fixed_aided_ = fixed_smoothed_ = fixed_paper_;
+  for (PathBudget* pb : {&fixed_aided_paths_, &fixed_smoothed_paths_, &fixed_aided_paths_gyro_,
+                         &fixed_smoothed_paths_gyro_})
+    for (auto& d : *pb)
+      for (auto& b : d) b.fill(0.0);
   const double n_gyro_psd = sensors_.gyro.noise_density * sensors_.gyro.noise_density;
   const double gnss_psd_h = sensors_.gnss_sigma_horizontal * sensors_.gnss_sigma_horizontal /
                             sensors_.gnss_rate,
@@ -323,34 +329,55 @@ void DesignModel::build() {
     const Eigen::Matrix<cd, 4, 15> Jc = J.cast<cd>();
     // The residual's error (estimate − truth) for a process input u, a measurement-noise
     // correction m (= −K v), and a direct error d: d − J δx.
+    // Index 0 the whole error, 1 + p the path p alone (direct; attitude δθ; velocity and
+    // position δv, δp; the bias estimates δb_a, δb_g).
+    using Paths = std::array<Vec4c, kPaths + 1>;
+    auto split = [&](const Eigen::Matrix<cd, 15, 1>& e, const Vec4c& d, cd lf) {
+      Paths out;
+      out[1] = lf * d;
+      out[2] = -lf * (Jc.middleCols<3>(I::kTheta) * e.segment<3>(I::kTheta));
+      out[3] = -lf * (Jc.middleCols<6>(I::kVel) * e.segment<6>(I::kVel));
+      out[4] = -lf * (Jc.middleCols<6>(I::kBa) * e.segment<6>(I::kBa));
+      out[0] = out[1] + out[2] + out[3] + out[4];
+      return out;
+    };
     auto aided = [&](const Eigen::Matrix<cd, 15, 1>& u, const Eigen::Matrix<cd, 15, 1>& m,
-                     const Vec4c& d, Vec4c& causal, Vec4c& smoothed) {
+                     const Vec4c& d, Paths& causal, Paths& smoothed) {
       const Eigen::Matrix<cd, 15, 1> ef = Rf * (u + m);
       const Eigen::Matrix<cd, 15, 1> es = Rs * (u - Gamma.cast<cd>() * ef);
-      causal = q.lf_causal * (d - Jc * ef);
-      smoothed = q.lf_smoothed * (d - Jc * es);
+      causal = split(ef, d, q.lf_causal);
+      smoothed = split(es, d, q.lf_smoothed);
     };
     using V15 = Eigen::Matrix<cd, 15, 1>;
     const V15 z15 = V15::Zero();
     for (int j = 0; j < 3; ++j) {
-      Vec4c c, sm;
+      Paths c, sm;
       // f₀ white: δv̇ = −R n (and the direct a_b error); f₀ bias: δḃ_a = s b.
       V15 u = z15;
       u.segment<3>(I::kVel) = -(R_nb.col(j)).cast<cd>();
       aided(u, z15, D_a.col(j).cast<cd>(), c, sm);
-      q.aided_white.col(j) = c;
-      q.smoothed_white.col(j) = sm;
+      for (size_t h = 0; h <= kPaths; ++h) {
+        q.aided_white[h].col(j) = c[h];
+        q.smoothed_white[h].col(j) = sm[h];
+      }
       u = z15;
       u(I::kBa + j) = s;
       aided(u, z15, Vec4c::Zero(), c, sm);
-      q.aided_bias.col(j) = c;
-      q.smoothed_bias.col(j) = sm;
+      for (size_t h = 0; h <= kPaths; ++h) {
+        q.aided_bias[h].col(j) = c[h];
+        q.smoothed_bias[h].col(j) = sm[h];
+      }
       // α white and bias: direct only (the INS does not use α); the α-bias filter's high-pass is
       // applied per layout.
-      q.aided_white.col(3 + j) = q.lf_causal * D_alpha.col(j).cast<cd>();
-      q.smoothed_white.col(3 + j) = q.lf_smoothed * D_alpha.col(j).cast<cd>();
-      q.aided_bias.col(3 + j) = q.aided_white.col(3 + j);
-      q.smoothed_bias.col(3 + j) = q.smoothed_white.col(3 + j);
+      for (size_t h = 0; h <= kPaths; ++h) {
+        const bool direct = h == 0 || h == 1;
+        q.aided_white[h].col(3 + j) =
+            direct ? Vec4c(q.lf_causal * D_alpha.col(j).cast<cd>()) : Vec4c::Zero();
+        q.smoothed_white[h].col(3 + j) =
+            direct ? Vec4c(q.lf_smoothed * D_alpha.col(j).cast<cd>()) : Vec4c::Zero();
+        q.aided_bias[h].col(3 + j) = q.aided_white[h].col(3 + j);
+        q.smoothed_bias[h].col(3 + j) = q.smoothed_white[h].col(3 + j);
+      }
     }
     // Layout-independent sources, per unit density: gyro white (δθ̇ = −n and the direct ω_b
     // error), gyro bias (δḃ_g = s b), GNSS per axis (−K_g v), gyrocompass (−K_h v).
@@ -360,28 +387,39 @@ void DesignModel::build() {
           budget[static_cast<size_t>(d)][b][static_cast<size_t>(src)] +=
               q.weight * q.band[b] * std::norm(e(d)) * psd;
     };
+    // The aided pipelines' fixed sources: the whole error into the budget, each path apart.
+    auto add_paths = [&](Budget& budget, PathBudget& paths, PathBudget& gyro_paths,
+                         const Paths& e, double psd, Source src) {
+      add(budget, e[0], psd, src);
+      const bool gyro = src == Source::gyro_noise || src == Source::gyro_bias;
+      for (int d = 0; d < 4; ++d)
+        for (size_t b = 0; b < kBands.size(); ++b)
+          for (size_t h = 0; h < kPaths; ++h) {
+            const double v = q.weight * q.band[b] * std::norm(e[h + 1](d)) * psd;
+            (gyro ? gyro_paths : paths)[static_cast<size_t>(d)][b][h] += v;
+          }
+    };
+    auto add_both = [&](const Paths& c, const Paths& sm, double psd, Source src) {
+      add_paths(fixed_aided_, fixed_aided_paths_, fixed_aided_paths_gyro_, c, psd, src);
+      add_paths(fixed_smoothed_, fixed_smoothed_paths_, fixed_smoothed_paths_gyro_, sm, psd, src);
+    };
     for (int j = 0; j < 3; ++j) {
-      Vec4c c, sm;
+      Paths c, sm;
       V15 u = z15;
       u(I::kTheta + j) = -1.0;
       aided(u, z15, D_omega.col(j).cast<cd>(), c, sm);
-      add(fixed_aided_, c, n_gyro_psd, Source::gyro_noise);  // ÷ n in predict()
-      add(fixed_smoothed_, sm, n_gyro_psd, Source::gyro_noise);
+      add_both(c, sm, n_gyro_psd, Source::gyro_noise);  // ÷ n in predict()
       u = z15;
       u(I::kBg + j) = s;
       aided(u, z15, Vec4c::Zero(), c, sm);
-      const double pb = bias_power(sensors_.gyro, q.f);
-      add(fixed_aided_, c, pb, Source::gyro_bias);  // ÷ n in predict()
-      add(fixed_smoothed_, sm, pb, Source::gyro_bias);
+      add_both(c, sm, bias_power(sensors_.gyro, q.f), Source::gyro_bias);  // ÷ n in predict()
       aided(z15, -K_g.col(j).cast<cd>(), Vec4c::Zero(), c, sm);
-      add(fixed_aided_, c, j < 2 ? gnss_psd_h : gnss_psd_v, Source::gnss);
-      add(fixed_smoothed_, sm, j < 2 ? gnss_psd_h : gnss_psd_v, Source::gnss);
+      add_both(c, sm, j < 2 ? gnss_psd_h : gnss_psd_v, Source::gnss);
     }
     {
-      Vec4c c, sm;
+      Paths c, sm;
       aided(z15, -K_h.cast<cd>(), Vec4c::Zero(), c, sm);
-      add(fixed_aided_, c, heading_psd, Source::heading);
-      add(fixed_smoothed_, sm, heading_psd, Source::heading);
+      add_both(c, sm, heading_psd, Source::heading);
     }
 
     // Paper. Chains per unit input; the ice error from the motion errors through E_paper.
@@ -500,13 +538,13 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
   };
   // σ² per DoF and band from a 6-channel covariance C (per unit IMU variance) through the
   // transfers `white` and `bias` of each frequency.
-  auto accumulate = [&](PipelinePrediction& p, const Mat6& C,
-                        Eigen::Matrix<std::complex<double>, 4, 6> Frequency::*white,
-                        Eigen::Matrix<std::complex<double>, 4, 6> Frequency::*bias,
-                        const Vec3& hp_alpha) {
+  // Into `white_var` and `bias_var` [dof][band]: the accelerometers' share.
+  using DofBand = std::array<std::array<double, 3>, 4>;
+  auto accumulate = [&](DofBand& white_var, DofBand& bias_var, const Mat6& C,
+                        auto&& white_of, auto&& bias_of, const Vec3& hp_alpha) {
     for (size_t k = 0; k < freqs_.size(); ++k) {
       const Frequency& q = freqs_[k];
-      Eigen::Matrix<std::complex<double>, 4, 6> Tw = q.*white, Tb = q.*bias;
+      Eigen::Matrix<std::complex<double>, 4, 6> Tw = white_of(q), Tb = bias_of(q);
       if (hp_alpha.maxCoeff() > 0.0) {
         for (int j = 0; j < 3; ++j) {
           const std::complex<double> s(0.0, 2.0 * kPi * q.f);
@@ -520,10 +558,37 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
       const double pb = accel_gm_power_[k];
       for (int d = 0; d < 4; ++d)
         for (size_t b = 0; b < kBands.size(); ++b) {
-          auto& row = p.budget[static_cast<size_t>(d)][b];
-          row[static_cast<size_t>(Source::accel_noise)] +=
-              q.weight * q.band[b] * Sw(d, d).real() * accel_psd;
-          row[static_cast<size_t>(Source::accel_bias)] += q.weight * q.band[b] * Sb(d, d).real() * pb;
+          white_var[static_cast<size_t>(d)][b] += q.weight * q.band[b] * Sw(d, d).real() * accel_psd;
+          bias_var[static_cast<size_t>(d)][b] += q.weight * q.band[b] * Sb(d, d).real() * pb;
+        }
+    }
+  };
+  auto into_budget = [](PipelinePrediction& p, const DofBand& white, const DofBand& bias) {
+    for (size_t d = 0; d < 4; ++d)
+      for (size_t b = 0; b < kBands.size(); ++b) {
+        p.budget[d][b][static_cast<size_t>(Source::accel_noise)] += white[d][b];
+        p.budget[d][b][static_cast<size_t>(Source::accel_bias)] += bias[d][b];
+      }
+  };
+  // The aided pipelines: the whole error and each path.
+  auto aided_prediction = [&](PipelinePrediction& p, const Mat6& C,
+                              Frequency::Channels Frequency::*white,
+                              Frequency::Channels Frequency::*bias, const Vec3& hp,
+                              const PathBudget& fixed_paths, const PathBudget& fixed_gyro) {
+    DofBand w{}, b{};
+    accumulate(w, b, C, [&](const Frequency& q) { return (q.*white)[0]; },
+               [&](const Frequency& q) { return (q.*bias)[0]; }, hp);
+    into_budget(p, w, b);
+    for (int k = 0; k < kPaths; ++k) {
+      DofBand pw{}, pb{};
+      accumulate(pw, pb, C, [&](const Frequency& q) { return (q.*white)[static_cast<size_t>(k + 1)]; },
+                 [&](const Frequency& q) { return (q.*bias)[static_cast<size_t>(k + 1)]; }, hp);
+      for (size_t d = 0; d < 4; ++d)
+        for (size_t band = 0; band < kBands.size(); ++band) {
+          const size_t kk = static_cast<size_t>(k);
+          const double v = pw[d][band] + pb[d][band] + fixed_paths[d][band][kk] +
+                           fixed_gyro[d][band][kk] / n_d;
+          p.path_sigma[d][band][kk] = p.estimated[d] ? std::sqrt(v) : NAN;
         }
     }
   };
@@ -560,8 +625,10 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
       const double r = sa * sa * C(3 + j, 3 + j) / fs;  // density of α's noise as told
       hp(j) = alpha_bias_walk_ / std::sqrt(r);
     }
-    accumulate(out.aided, C, &Frequency::aided_white, &Frequency::aided_bias, hp);
-    accumulate(out.aided_smoothed, C, &Frequency::smoothed_white, &Frequency::smoothed_bias, hp);
+    aided_prediction(out.aided, C, &Frequency::aided_white, &Frequency::aided_bias, hp,
+                     fixed_aided_paths_, fixed_aided_paths_gyro_);
+    aided_prediction(out.aided_smoothed, C, &Frequency::smoothed_white, &Frequency::smoothed_bias,
+                     hp, fixed_smoothed_paths_, fixed_smoothed_paths_gyro_);
     add_fixed(out.aided, fixed_aided_);
     add_fixed(out.aided_smoothed, fixed_smoothed_);
   }
@@ -580,9 +647,14 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
     for (size_t i = 0; i < n; ++i) G.middleRows<3>(3 * static_cast<long>(i)) = W_matrix(l[i]);
     const Eigen::MatrixXd Cz = (G.transpose() * G).inverse();
     const Mat6 C = Cz.topLeftCorner<6, 6>();
-    accumulate(out.paper, C, &Frequency::paper_white, &Frequency::paper_bias, Vec3::Zero());
+    DofBand w{}, b{};
+    accumulate(w, b, C, [](const Frequency& q) { return q.paper_white; },
+               [](const Frequency& q) { return q.paper_bias; }, Vec3::Zero());
+    into_budget(out.paper, w, b);
     add_fixed(out.paper, fixed_paper_);
   }
+  for (auto& d : out.paper.path_sigma)
+    for (auto& b : d) b.fill(NAN);
   finish(out.paper);
   return out;
 }

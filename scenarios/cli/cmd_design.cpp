@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -169,6 +170,18 @@ std::string budget_table(const design::PipelinePrediction& q, const char* name) 
                        d < 2 ? "kN" : "MN");
     s += "\n";
   }
+  s += fmt::format("the same by path (σ of each alone; correlated, so they do not add):\n{:<3}", "DoF");
+  for (const char* path : design::kPathNames) s += fmt::format(" {:>20}", path);
+  s += "\n";
+  for (int d = 0; d < 4; ++d) {
+    if (!q.estimated[static_cast<size_t>(d)]) continue;
+    s += fmt::format("{:<3}", design::kDofNames[static_cast<size_t>(d)]);
+    for (int k = 0; k < design::kPaths; ++k)
+      s += fmt::format(" {:>17.4g} {:<2}",
+                       display(d, q.path_sigma[static_cast<size_t>(d)][1][static_cast<size_t>(k)]),
+                       d < 2 ? "kN" : "MN");
+    s += "\n";
+  }
   return s;
 }
 
@@ -185,6 +198,13 @@ nlohmann::json pipeline_json(const design::PipelinePrediction& q) {
         sources[design::kSourceNames[static_cast<size_t>(k)]] =
             std::sqrt(q.budget[static_cast<size_t>(d)][b][static_cast<size_t>(k)]);
       budget[design::kBandNames[b]] = sources;
+      if (std::isfinite(q.path_sigma[static_cast<size_t>(d)][b][0])) {
+        nlohmann::json paths;
+        for (int k = 0; k < design::kPaths; ++k)
+          paths[design::kPathNames[static_cast<size_t>(k)]] =
+              q.path_sigma[static_cast<size_t>(d)][b][static_cast<size_t>(k)];
+        j["paths"][design::kDofNames[static_cast<size_t>(d)]][design::kBandNames[b]] = paths;
+      }
     }
     j[design::kDofNames[static_cast<size_t>(d)]] = dof;
     j["budget"][design::kDofNames[static_cast<size_t>(d)]] = budget;
@@ -234,11 +254,11 @@ void write_figure(const fs::path& file, const VesselParams& v,
   }
   hull_plan.x.push_back(hull_plan.x.front());
   hull_plan.y.push_back(hull_plan.y.front());
-  // Profile: keel at z = T, deck at the freeboard above the waterline (z up-negative plotted as
-  // height −z), the stem raked.
-  const double deck = -v.ship.draught * 0.9;
-  hull_profile.x = {-L / 2, L / 2 - 0.1 * L, L / 2, L / 2, -L / 2, -L / 2};
-  hull_profile.y = {-T, -T, -T * 0.2, -deck, -deck, -T};
+  // Profile: height above the waterline (−z) against x.
+  // Keel, a straight raked stem to the deck at a freeboard of 0.9 T, deck, transom.
+  const double freeboard = 0.9 * T;
+  hull_profile.x = {-L / 2, 0.3 * L, L / 2, -L / 2, -L / 2};
+  hull_profile.y = {-T, -T, freeboard, freeboard, -T};
   render::Series waterline;
   waterline.x = {-L / 2 - 5, L / 2 + 5};
   waterline.y = {0.0, 0.0};

@@ -71,6 +71,13 @@ inline constexpr int kSources = 6;
 inline constexpr std::array<const char*, kSources> kSourceNames = {
     "accelerometer noise", "accelerometer bias", "gyro noise", "gyro bias", "GNSS", "gyrocompass"};
 
+// The paths by which the aided pipelines' error reaches the ice load: the measured a_b, α_b,
+// ω_b directly, and the INS's attitude, velocity (and position) and bias estimates through the
+// load Jacobians.
+inline constexpr int kPaths = 4;
+inline constexpr std::array<const char*, kPaths> kPathNames = {"direct", "attitude", "velocity",
+                                                              "bias estimates"};
+
 // σ of the ice-load error (N or N m) per DoF (X, Y, K, N) and band, and the variance per source.
 struct PipelinePrediction {
   bool available = false;                   // the pipeline can run on this layout
@@ -79,6 +86,9 @@ struct PipelinePrediction {
   std::array<std::array<double, 3>, 4> sigma{};  // [dof][band]
   // [dof][band][source]: variances, summing to sigma²
   std::array<std::array<std::array<double, kSources>, 3>, 4> budget{};
+  // σ through each path [dof][band][path] (aided pipelines; NaN for the paper's): the paths are
+  // correlated (the INS corrects with what the accelerometers measure), so these do not add.
+  std::array<std::array<std::array<double, kPaths>, 3>, 4> path_sigma{};
 };
 
 struct LayoutPrediction {
@@ -113,8 +123,9 @@ class DesignModel {
     double lf_smoothed = 0.0;          // the load smoother's (real: zero phase)
     // Aided: the residual's error per unit of each virtual-accelerometer channel (f₀ x, y, z,
     // α x, y, z), white and bias-shaped; and its rows on the layout-independent sources.
-    Eigen::Matrix<std::complex<double>, 4, 6> aided_white, aided_bias, smoothed_white,
-        smoothed_bias;
+    // Index 0 the whole error, 1 + p its path p alone.
+    using Channels = std::array<Eigen::Matrix<std::complex<double>, 4, 6>, kPaths + 1>;
+    Channels aided_white, aided_bias, smoothed_white, smoothed_bias;
     // Paper: the ice load's error per unit of (a′, α^m), white and bias-shaped.
     Eigen::Matrix<std::complex<double>, 4, 6> paper_white, paper_bias;
   };
@@ -127,6 +138,11 @@ class DesignModel {
   // Layout-independent variances [dof][band][source] per pipeline (gyro, GNSS, gyrocompass).
   using Budget = std::array<std::array<std::array<double, kSources>, 3>, 4>;
   Budget fixed_paper_{}, fixed_aided_{}, fixed_smoothed_{};
+  // The same per path (summed over those sources) [dof][band][path].
+  using PathBudget = std::array<std::array<std::array<double, kPaths>, 3>, 4>;
+  PathBudget fixed_aided_paths_{}, fixed_smoothed_paths_{};
+  // Of which the gyros' share, divided by n with the layout.
+  PathBudget fixed_aided_paths_gyro_{}, fixed_smoothed_paths_gyro_{};
   double alpha_bias_walk_ = 0.0;  // the aided pipeline's α-bias filter
   // The accelerometers' bias density (Gauss–Markov and random walk) per frequency.
   std::vector<double> accel_gm_power_;
