@@ -23,7 +23,8 @@ design::SensorNoise mems() {
 
 std::vector<Vec3> table1() {
   std::vector<Vec3> l;
-  for (const ImuMount& m : oden_vessel().imus) l.push_back(m.lever_arm_b);
+  for (const ImuMount& m : oden_vessel().imus)
+    l.push_back(m.lever_arm_b);
   return l;
 }
 
@@ -44,14 +45,16 @@ std::vector<Vec3> candidates() {
 
 void BM_DesignModelBuild(benchmark::State& state) {
   const VesselParams v = oden_vessel();
-  for (auto _ : state) benchmark::DoNotOptimize(design::DesignModel(v, mems()));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(design::DesignModel(v, mems()));
 }
 BENCHMARK(BM_DesignModelBuild)->Unit(benchmark::kMillisecond);
 
 void BM_DesignPredictLayout(benchmark::State& state) {
   const design::DesignModel model(oden_vessel(), mems());
   const std::vector<Vec3> l = table1();
-  for (auto _ : state) benchmark::DoNotOptimize(model.predict(l));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(model.predict(l));
 }
 BENCHMARK(BM_DesignPredictLayout)->Unit(benchmark::kMillisecond);
 

@@ -1,8 +1,8 @@
 #include "iceload/design/optimize.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <random>
 #include <set>
@@ -17,7 +17,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 std::vector<Vec3> points_of(const std::vector<Vec3>& candidates, const std::vector<int>& members) {
   std::vector<Vec3> l;
   l.reserve(members.size());
-  for (int i : members) l.push_back(candidates[static_cast<size_t>(i)]);
+  for (int i : members)
+    l.push_back(candidates[static_cast<size_t>(i)]);
   return l;
 }
 
@@ -77,7 +78,8 @@ OptimizeResult optimize_layout(const DesignModel& model, const std::vector<Vec3>
       double best_swap = best;
       int out = -1, in = -1;
       std::vector<bool> member(static_cast<size_t>(m), false);
-      for (int i : set) member[static_cast<size_t>(i)] = true;
+      for (int i : set)
+        member[static_cast<size_t>(i)] = true;
       for (size_t k = 0; k < set.size(); ++k)
         for (int j = 0; j < m; ++j) {
           if (member[static_cast<size_t>(j)]) continue;
@@ -109,8 +111,8 @@ OptimizeResult optimize_layout(const DesignModel& model, const std::vector<Vec3>
     double far = -1.0;
     for (int i = 0; i < m; ++i)
       for (int j = i + 1; j < m; ++j) {
-        const double d = (candidates[static_cast<size_t>(i)] - candidates[static_cast<size_t>(j)])
-                             .squaredNorm();
+        const double d =
+            (candidates[static_cast<size_t>(i)] - candidates[static_cast<size_t>(j)]).squaredNorm();
         if (d > far) far = d, a = i, b = j;
       }
     set = {a, b};
@@ -130,7 +132,8 @@ OptimizeResult optimize_layout(const DesignModel& model, const std::vector<Vec3>
   }
   std::mt19937_64 rng(o.seed);
   std::vector<int> all(static_cast<size_t>(m));
-  for (int i = 0; i < m; ++i) all[static_cast<size_t>(i)] = i;
+  for (int i = 0; i < m; ++i)
+    all[static_cast<size_t>(i)] = i;
   for (int r = 0; r < o.restarts; ++r) {
     std::shuffle(all.begin(), all.end(), rng);
     starts.emplace_back(all.begin(), all.begin() + o.imus);

@@ -1,10 +1,10 @@
 #include "iceload/design/prediction.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "iceload/estimator/aided_ins.hpp"
 #include "iceload/estimator/aided_pipeline.hpp"
@@ -79,7 +79,8 @@ Vec4 derivative(F&& fn, double step) {
 std::vector<std::string> DesignModel::caveats() {
   return {
       "the load models' error (the told model against the real ship): a bias and a slowly "
-      "varying error the sensors cannot show; `iceload identify` and the accuracy tables measure it",
+      "varying error the sensors cannot show; `iceload identify` and the accuracy tables measure "
+      "it",
       "the paper pipeline's attitude error from the ship's own accelerations (eqs. (16)–(17) read "
       "a sustained acceleration as tilt: 0.58° per 0.1 m/s², docs/accuracy.md)",
       "what the ship's motion does to the filters (observability of tilt and accelerometer bias "
@@ -124,9 +125,9 @@ void DesignModel::build() {
   };
   double lo = 0.05, hi = 2.0;
   if (surge_balance(lo) > 0.0 || surge_balance(hi) < 0.0)
-    throw InputError(fmt::format(
-        "design: no propeller pitch at {} rpm holds {} m/s against the told resistance",
-        point_.shaft_rpm, u0));
+    throw InputError(
+        fmt::format("design: no propeller pitch at {} rpm holds {} m/s against the told resistance",
+                    point_.shaft_rpm, u0));
   for (int k = 0; k < 60; ++k) {
     const double mid = 0.5 * (lo + hi);
     (surge_balance(mid) < 0.0 ? lo : hi) = mid;
@@ -191,8 +192,8 @@ void DesignModel::build() {
   const Eigen::Matrix<double, 15, 3> K_g =
       (H_g * P_gnss_pre * H_g.transpose() + Rg).ldlt().solve(H_g * P_gnss_pre).transpose() *
       sensors_.gnss_rate;
-  const double S_h = (H_h * P_heading_pre * H_h.transpose())(0, 0) +
-                     ao.ins.sigma_heading * ao.ins.sigma_heading;
+  const double S_h =
+      (H_h * P_heading_pre * H_h.transpose())(0, 0) + ao.ins.sigma_heading * ao.ins.sigma_heading;
   const Eigen::Matrix<double, 15, 1> K_h =
       (P_heading_pre * H_h.transpose()) / S_h * sensors_.heading_rate;
   // Error dynamics at the nominal state (aided_ins.hpp): ω = 0, f = (0, 0, −g).
@@ -206,14 +207,16 @@ void DesignModel::build() {
   // The RTS smoother's continuous form, x̂_s' = F x̂_s + Γ (x̂_s − x̂_f), Γ = G Q Gᵀ P⁻¹ (Gelb
   // §5.3), with the filter's own process noise and P the mean of the covariance about an update.
   Cov GQG = Cov::Zero();
-  GQG.block<3, 3>(I::kTheta, I::kTheta).diagonal().setConstant(ao.ins.gyro_noise *
-                                                               ao.ins.gyro_noise);
-  GQG.block<3, 3>(I::kVel, I::kVel).diagonal().setConstant(ao.ins.accel_noise *
-                                                           ao.ins.accel_noise);
-  GQG.block<3, 3>(I::kBa, I::kBa).diagonal().setConstant(ao.ins.accel_bias_walk *
-                                                         ao.ins.accel_bias_walk);
-  GQG.block<3, 3>(I::kBg, I::kBg).diagonal().setConstant(ao.ins.gyro_bias_walk *
-                                                         ao.ins.gyro_bias_walk);
+  GQG.block<3, 3>(I::kTheta, I::kTheta)
+      .diagonal()
+      .setConstant(ao.ins.gyro_noise * ao.ins.gyro_noise);
+  GQG.block<3, 3>(I::kVel, I::kVel).diagonal().setConstant(ao.ins.accel_noise * ao.ins.accel_noise);
+  GQG.block<3, 3>(I::kBa, I::kBa)
+      .diagonal()
+      .setConstant(ao.ins.accel_bias_walk * ao.ins.accel_bias_walk);
+  GQG.block<3, 3>(I::kBg, I::kBg)
+      .diagonal()
+      .setConstant(ao.ins.gyro_bias_walk * ao.ins.gyro_bias_walk);
   const Cov P_mean = 0.5 * (P_gnss_pre + P_gnss_post);
   const Cov Gamma = P_mean.ldlt().solve(GQG).transpose();  // GQG P⁻¹ (both symmetric)
 
@@ -295,25 +298,29 @@ void DesignModel::build() {
   freqs_.assign(kFrequencies, Frequency{});
   accel_gm_power_.assign(kFrequencies, 0.0);
   for (auto& b : fixed_paper_)
-    for (auto& x : b) x.fill(0.0);
+    for (auto& x : b)
+      x.fill(0.0);
   fixed_aided_ = fixed_smoothed_ = fixed_paper_;
   for (PathBudget* pb : {&fixed_aided_paths_, &fixed_smoothed_paths_, &fixed_aided_paths_gyro_,
                          &fixed_smoothed_paths_gyro_})
     for (auto& d : *pb)
-      for (auto& b : d) b.fill(0.0);
+      for (auto& b : d)
+        b.fill(0.0);
   const double n_gyro_psd = sensors_.gyro.noise_density * sensors_.gyro.noise_density;
   const double gnss_psd_h = sensors_.gnss_sigma_horizontal * sensors_.gnss_sigma_horizontal /
                             sensors_.gnss_rate,
                gnss_psd_v =
                    sensors_.gnss_sigma_vertical * sensors_.gnss_sigma_vertical / sensors_.gnss_rate;
-  const double heading_psd = sensors_.heading_sigma * sensors_.heading_sigma / sensors_.heading_rate;
+  const double heading_psd =
+      sensors_.heading_sigma * sensors_.heading_sigma / sensors_.heading_rate;
   // The gyros of the layout are averaged: their white noise and biases by 1/n (n in predict()).
 
   for (int k = 0; k < kFrequencies; ++k) {
     Frequency& q = freqs_[static_cast<size_t>(k)];
     q.f = f_lo * std::exp(dlog * k);
     q.weight = 2.0 * q.f * dlog * ((k == 0 || k == kFrequencies - 1) ? 0.5 : 1.0);
-    for (size_t b = 0; b < kBands.size(); ++b) q.band[b] = band_power(q.f, kBands[b], fs);
+    for (size_t b = 0; b < kBands.size(); ++b)
+      q.band[b] = band_power(q.f, kBands[b], fs);
     accel_gm_power_[static_cast<size_t>(k)] = bias_power(sensors_.accel, q.f);
     const double w = 2.0 * kPi * q.f;
     const cd s = kI * w;
@@ -388,8 +395,8 @@ void DesignModel::build() {
               q.weight * q.band[b] * std::norm(e(d)) * psd;
     };
     // The aided pipelines' fixed sources: the whole error into the budget, each path apart.
-    auto add_paths = [&](Budget& budget, PathBudget& paths, PathBudget& gyro_paths,
-                         const Paths& e, double psd, Source src) {
+    auto add_paths = [&](Budget& budget, PathBudget& paths, PathBudget& gyro_paths, const Paths& e,
+                         double psd, Source src) {
       add(budget, e[0], psd, src);
       const bool gyro = src == Source::gyro_noise || src == Source::gyro_bias;
       for (int d = 0; d < 4; ++d)
@@ -445,9 +452,9 @@ void DesignModel::build() {
     // One paper input: white/bias of a′ (0–2) or α^m (3–5) with its effect on the attitude
     // chains' measurements and on a^m; returns the ice error (X, Y, K = 0, N).
     struct PaperInput {
-      std::array<cd, 3> a_err{};                      // a′ error per axis
-      std::array<VecXc, 3> att_u, att_v;              // attitude chains' inputs
-      std::array<cd, 2> gnss{};                       // GNSS noise per horizontal axis
+      std::array<cd, 3> a_err{};          // a′ error per axis
+      std::array<VecXc, 3> att_u, att_v;  // attitude chains' inputs
+      std::array<cd, 2> gnss{};           // GNSS noise per horizontal axis
     };
     auto paper = [&](PaperInput in) -> Vec4c {
       std::array<VecXc, 3> e_att;
@@ -522,7 +529,8 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
   // Paper: G(l_c) of eqs. (10)–(11), z′ = G⁺ a_mc.
   if (n >= 4) {
     Eigen::MatrixXd G(3 * n, 12);
-    for (size_t i = 0; i < n; ++i) G.middleRows<3>(3 * static_cast<long>(i)) = W_matrix(l[i]);
+    for (size_t i = 0; i < n; ++i)
+      G.middleRows<3>(3 * static_cast<long>(i)) = W_matrix(l[i]);
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd_g(G);
     const auto& sg = svd_g.singularValues();
     out.condition_G = sg(sg.size() - 1) > 0.0 ? sg(0) / sg(sg.size() - 1) : INFINITY;
@@ -532,16 +540,18 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
     for (int d = 0; d < 4; ++d)
       for (size_t b = 0; b < kBands.size(); ++b) {
         double v = 0.0;
-        for (double x : p.budget[static_cast<size_t>(d)][b]) v += x;
-        p.sigma[static_cast<size_t>(d)][b] = p.estimated[static_cast<size_t>(d)] ? std::sqrt(v) : NAN;
+        for (double x : p.budget[static_cast<size_t>(d)][b])
+          v += x;
+        p.sigma[static_cast<size_t>(d)][b] =
+            p.estimated[static_cast<size_t>(d)] ? std::sqrt(v) : NAN;
       }
   };
   // σ² per DoF and band from a 6-channel covariance C (per unit IMU variance) through the
   // transfers `white` and `bias` of each frequency.
   // Into `white_var` and `bias_var` [dof][band]: the accelerometers' share.
   using DofBand = std::array<std::array<double, 3>, 4>;
-  auto accumulate = [&](DofBand& white_var, DofBand& bias_var, const Mat6& C,
-                        auto&& white_of, auto&& bias_of, const Vec3& hp_alpha) {
+  auto accumulate = [&](DofBand& white_var, DofBand& bias_var, const Mat6& C, auto&& white_of,
+                        auto&& bias_of, const Vec3& hp_alpha) {
     for (size_t k = 0; k < freqs_.size(); ++k) {
       const Frequency& q = freqs_[k];
       Eigen::Matrix<std::complex<double>, 4, 6> Tw = white_of(q), Tb = bias_of(q);
@@ -558,7 +568,8 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
       const double pb = accel_gm_power_[k];
       for (int d = 0; d < 4; ++d)
         for (size_t b = 0; b < kBands.size(); ++b) {
-          white_var[static_cast<size_t>(d)][b] += q.weight * q.band[b] * Sw(d, d).real() * accel_psd;
+          white_var[static_cast<size_t>(d)][b] +=
+              q.weight * q.band[b] * Sw(d, d).real() * accel_psd;
           bias_var[static_cast<size_t>(d)][b] += q.weight * q.band[b] * Sb(d, d).real() * pb;
         }
     }
@@ -576,18 +587,20 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
                               Frequency::Channels Frequency::*bias, const Vec3& hp,
                               const PathBudget& fixed_paths, const PathBudget& fixed_gyro) {
     DofBand w{}, b{};
-    accumulate(w, b, C, [&](const Frequency& q) { return (q.*white)[0]; },
-               [&](const Frequency& q) { return (q.*bias)[0]; }, hp);
+    accumulate(
+        w, b, C, [&](const Frequency& q) { return (q.*white)[0]; },
+        [&](const Frequency& q) { return (q.*bias)[0]; }, hp);
     into_budget(p, w, b);
     for (int k = 0; k < kPaths; ++k) {
       DofBand pw{}, pb{};
-      accumulate(pw, pb, C, [&](const Frequency& q) { return (q.*white)[static_cast<size_t>(k + 1)]; },
-                 [&](const Frequency& q) { return (q.*bias)[static_cast<size_t>(k + 1)]; }, hp);
+      accumulate(
+          pw, pb, C, [&](const Frequency& q) { return (q.*white)[static_cast<size_t>(k + 1)]; },
+          [&](const Frequency& q) { return (q.*bias)[static_cast<size_t>(k + 1)]; }, hp);
       for (size_t d = 0; d < 4; ++d)
         for (size_t band = 0; band < kBands.size(); ++band) {
           const size_t kk = static_cast<size_t>(k);
-          const double v = pw[d][band] + pb[d][band] + fixed_paths[d][band][kk] +
-                           fixed_gyro[d][band][kk] / n_d;
+          const double v =
+              pw[d][band] + pb[d][band] + fixed_paths[d][band][kk] + fixed_gyro[d][band][kk] / n_d;
           p.path_sigma[d][band][kk] = p.estimated[d] ? std::sqrt(v) : NAN;
         }
     }
@@ -644,17 +657,20 @@ LayoutPrediction DesignModel::predict(const std::vector<Vec3>& l) const {
                                             out.condition_G, options_.max_condition);
   } else {
     Eigen::MatrixXd G(3 * n, 12);
-    for (size_t i = 0; i < n; ++i) G.middleRows<3>(3 * static_cast<long>(i)) = W_matrix(l[i]);
+    for (size_t i = 0; i < n; ++i)
+      G.middleRows<3>(3 * static_cast<long>(i)) = W_matrix(l[i]);
     const Eigen::MatrixXd Cz = (G.transpose() * G).inverse();
     const Mat6 C = Cz.topLeftCorner<6, 6>();
     DofBand w{}, b{};
-    accumulate(w, b, C, [](const Frequency& q) { return q.paper_white; },
-               [](const Frequency& q) { return q.paper_bias; }, Vec3::Zero());
+    accumulate(
+        w, b, C, [](const Frequency& q) { return q.paper_white; },
+        [](const Frequency& q) { return q.paper_bias; }, Vec3::Zero());
     into_budget(out.paper, w, b);
     add_fixed(out.paper, fixed_paper_);
   }
   for (auto& d : out.paper.path_sigma)
-    for (auto& b : d) b.fill(NAN);
+    for (auto& b : d)
+      b.fill(NAN);
   finish(out.paper);
   return out;
 }

@@ -113,8 +113,8 @@ std::vector<Candidate> read_candidates(const fs::path& file) {
     out.push_back(c);
   }
   if (out.size() < 3)
-    throw InputError(fmt::format("{}: {} candidate points (at least three)", file.string(),
-                                 out.size()));
+    throw InputError(
+        fmt::format("{}: {} candidate points (at least three)", file.string(), out.size()));
   return out;
 }
 
@@ -126,12 +126,17 @@ std::string layout_text(const std::vector<Vec3>& l) {
 }
 
 // kN or MN·m per DoF for the table.
-double display(int d, double v) { return d < 2 ? v / 1e3 : v / 1e6; }
-const char* display_unit(int d) { return d < 2 ? "kN" : "MN·m"; }
+double display(int d, double v) {
+  return d < 2 ? v / 1e3 : v / 1e6;
+}
+const char* display_unit(int d) {
+  return d < 2 ? "kN" : "MN·m";
+}
 
 std::string prediction_table(const design::LayoutPrediction& p) {
-  std::string s = fmt::format("condition number: G(l_c) {:.4g} (paper), least squares {:.4g} (aided)\n",
-                              p.condition_G, p.condition_wls);
+  std::string s =
+      fmt::format("condition number: G(l_c) {:.4g} (paper), least squares {:.4g} (aided)\n",
+                  p.condition_G, p.condition_wls);
   s += fmt::format("{:<16} {:<3} {:>10} {:>10} {:>10}\n", "pipeline", "DoF", "0.05 Hz", "0.2 Hz",
                    "1 Hz");
   const std::array<std::pair<const char*, const design::PipelinePrediction*>, 3> rows = {
@@ -155,23 +160,26 @@ std::string prediction_table(const design::LayoutPrediction& p) {
 
 std::string budget_table(const design::PipelinePrediction& q, const char* name) {
   if (!q.available) return "";
-  std::string s = fmt::format("error budget, {} at 0.2 Hz (σ per source; their squares add):\n",
-                              name);
+  std::string s =
+      fmt::format("error budget, {} at 0.2 Hz (σ per source; their squares add):\n", name);
   s += fmt::format("{:<3}", "DoF");
-  for (const char* src : design::kSourceNames) s += fmt::format(" {:>20}", src);
+  for (const char* src : design::kSourceNames)
+    s += fmt::format(" {:>20}", src);
   s += "\n";
   for (int d = 0; d < 4; ++d) {
     if (!q.estimated[static_cast<size_t>(d)]) continue;
     s += fmt::format("{:<3}", design::kDofNames[static_cast<size_t>(d)]);
     for (int k = 0; k < design::kSources; ++k)
-      s += fmt::format(" {:>17.4g} {:<2}",
-                       display(d, std::sqrt(q.budget[static_cast<size_t>(d)][1]
-                                                    [static_cast<size_t>(k)])),
-                       d < 2 ? "kN" : "MN");
+      s += fmt::format(
+          " {:>17.4g} {:<2}",
+          display(d, std::sqrt(q.budget[static_cast<size_t>(d)][1][static_cast<size_t>(k)])),
+          d < 2 ? "kN" : "MN");
     s += "\n";
   }
-  s += fmt::format("the same by path (σ of each alone; correlated, so they do not add):\n{:<3}", "DoF");
-  for (const char* path : design::kPathNames) s += fmt::format(" {:>20}", path);
+  s += fmt::format("the same by path (σ of each alone; correlated, so they do not add):\n{:<3}",
+                   "DoF");
+  for (const char* path : design::kPathNames)
+    s += fmt::format(" {:>20}", path);
   s += "\n";
   for (int d = 0; d < 4; ++d) {
     if (!q.estimated[static_cast<size_t>(d)]) continue;
@@ -219,7 +227,8 @@ nlohmann::json prediction_json(const design::LayoutPrediction& p, const std::vec
   j["pipelines"]["aided_smoothed"] = pipeline_json(p.aided_smoothed);
   j["condition"] = {{"G", p.condition_G}, {"least_squares", p.condition_wls}};
   nlohmann::json arms = nlohmann::json::array();
-  for (const Vec3& x : l) arms.push_back({x.x(), x.y(), x.z()});
+  for (const Vec3& x : l)
+    arms.push_back({x.x(), x.y(), x.z()});
   j["lever_arms"] = arms;
   return j;
 }
@@ -244,7 +253,10 @@ void write_figure(const fs::path& file, const VesselParams& v,
   for (int k = 0; k <= 40; ++k) {
     const double s = k / 40.0;
     const double x = -L / 2 + s * L;
-    const double half = x < 0.1 * L ? B / 2 : B / 2 * std::sqrt(std::max(0.0, 1.0 - std::pow((x - 0.1 * L) / (0.4 * L), 2)));
+    const double half =
+        x < 0.1 * L
+            ? B / 2
+            : B / 2 * std::sqrt(std::max(0.0, 1.0 - std::pow((x - 0.1 * L) / (0.4 * L), 2)));
     hull_plan.x.push_back(x);
     hull_plan.y.push_back(half);
   }
@@ -302,8 +314,8 @@ void write_figure(const fs::path& file, const VesselParams& v,
   plan.y_range = render::Range{-B, B};
   // σ per DoF relative to the spread, as bars side by side.
   const design::IceSpread spread = design::paper_case_spread();
-  render::Panel bars{"Predicted σ / ice-load spread, aided causal, 0.2 Hz (X Y K N)", "DoF",
-                     "σ / s", {}, {}, {}};
+  render::Panel bars{
+      "Predicted σ / ice-load spread, aided causal, 0.2 Hz (X Y K N)", "DoF", "σ / s", {}, {}, {}};
   for (size_t i = 0; i < predictions.size() && i < colors.size(); ++i) {
     render::Series s;
     s.style = render::SeriesStyle::bars;
@@ -338,7 +350,8 @@ void design_command(const DesignArgs& a) {
   op.window = a.window;
   const design::DesignModel model(vessel, sensors, options, op);
   std::vector<Vec3> own;
-  for (const ImuMount& m : vessel.imus) own.push_back(m.lever_arm_b);
+  for (const ImuMount& m : vessel.imus)
+    own.push_back(m.lever_arm_b);
   const design::LayoutPrediction own_prediction = model.predict(own);
   const design::IceSpread spread = design::paper_case_spread();
 
@@ -347,7 +360,8 @@ void design_command(const DesignArgs& a) {
   design::OptimizeResult opt;
   if (!a.candidates.empty()) {
     candidates = read_candidates(a.candidates);
-    for (const Candidate& c : candidates) points.push_back(c.l);
+    for (const Candidate& c : candidates)
+      points.push_back(c.l);
     design::OptimizeOptions oo;
     oo.imus = a.imus > 0 ? a.imus : static_cast<int>(own.size());
     opt = design::optimize_layout(model, points, spread, oo);
@@ -361,15 +375,19 @@ void design_command(const DesignArgs& a) {
   std::vector<std::pair<std::string, std::vector<Vec3>>> layouts = {
       {fmt::format("{} ({} IMUs)", fs::path(a.vessel).filename().string(), own.size()), own}};
   std::vector<design::LayoutPrediction> predictions = {own_prediction};
-  const design::RankedLayout own_rank =
-      design::rank_layout(model, own, [&] {
+  const design::RankedLayout own_rank = design::rank_layout(
+      model, own,
+      [&] {
         std::vector<int> m(own.size());
-        for (size_t i = 0; i < m.size(); ++i) m[i] = static_cast<int>(i);
+        for (size_t i = 0; i < m.size(); ++i)
+          m[i] = static_cast<int>(i);
         return m;
-      }(), spread);
+      }(),
+      spread);
   std::vector<Vec3> best;
   if (!opt.ranking.empty()) {
-    for (int i : opt.ranking.front().members) best.push_back(points[static_cast<size_t>(i)]);
+    for (int i : opt.ranking.front().members)
+      best.push_back(points[static_cast<size_t>(i)]);
     layouts.emplace_back(fmt::format("optimum of {} candidates", points.size()), best);
     predictions.push_back(model.predict(best));
   }
@@ -383,19 +401,22 @@ void design_command(const DesignArgs& a) {
       sensors.heading_sigma * kRadToDeg, sensors.heading_rate, op.speed, op.window);
   text += prediction_table(own_prediction);
   text += budget_table(own_prediction.aided, "aided causal");
-  text += fmt::format("criterion Σ (σ/s)² at 0.2 Hz: {:.4g}; worst with one IMU lost: {:.4g} "
-                      "(IMU {} lost)\n",
-                      own_rank.criterion, own_rank.worst_one_lost, own_rank.worst_lost + 1);
+  text += fmt::format(
+      "criterion Σ (σ/s)² at 0.2 Hz: {:.4g}; worst with one IMU lost: {:.4g} "
+      "(IMU {} lost)\n",
+      own_rank.criterion, own_rank.worst_one_lost, own_rank.worst_lost + 1);
   if (!opt.ranking.empty()) {
-    text += fmt::format("\nbest {} of {} candidates ({} evaluations), ranked by Σ (σ/s)² at "
-                        "0.2 Hz, aided causal:\n",
-                        opt.ranking.front().members.size(), points.size(), opt.evaluations);
+    text += fmt::format(
+        "\nbest {} of {} candidates ({} evaluations), ranked by Σ (σ/s)² at "
+        "0.2 Hz, aided causal:\n",
+        opt.ranking.front().members.size(), points.size(), opt.evaluations);
     text += fmt::format("{:<4} {:<40} {:>10} {:>14} {:>8}\n", "rank", "candidate rows (1-based)",
                         "criterion", "one IMU lost", "lost");
     for (size_t r = 0; r < opt.ranking.size(); ++r) {
       const design::RankedLayout& x = opt.ranking[r];
       std::string rows;
-      for (int i : x.members) rows += fmt::format("{}{}", rows.empty() ? "" : " ", i + 1);
+      for (int i : x.members)
+        rows += fmt::format("{}{}", rows.empty() ? "" : " ", i + 1);
       text += fmt::format("{:<4} {:<40} {:>10.4g} {:>14.4g} {:>8}\n", r + 1, rows, x.criterion,
                           x.worst_one_lost, x.worst_lost + 1);
     }
@@ -403,7 +424,8 @@ void design_command(const DesignArgs& a) {
     text += prediction_table(predictions.back());
   }
   text += "not predicted:\n";
-  for (const std::string& c : design::DesignModel::caveats()) text += "  - " + c + "\n";
+  for (const std::string& c : design::DesignModel::caveats())
+    text += "  - " + c + "\n";
   text += fmt::format("({:.3f} s)\n", seconds);
 
   nlohmann::json j = prediction_json(own_prediction, own);
@@ -454,15 +476,20 @@ void design_command(const DesignArgs& a) {
     }
     rundir::write_file_atomic(d / "vessel.toml", vessel_to_toml(chosen));
   }
-  std::string html = "<!doctype html><html><head><meta charset=\"utf-8\"><title>iceload design</title>"
-                     "<style>body{font-family:sans-serif;max-width:1500px;margin:1em auto}"
-                     "pre{background:#f4f4f4;padding:1em;overflow-x:auto}</style></head><body>"
-                     "<h1>IMU layout design</h1><img src=\"design.png\" width=\"100%\"><pre>";
+  std::string html =
+      "<!doctype html><html><head><meta charset=\"utf-8\"><title>iceload design</title>"
+      "<style>body{font-family:sans-serif;max-width:1500px;margin:1em auto}"
+      "pre{background:#f4f4f4;padding:1em;overflow-x:auto}</style></head><body>"
+      "<h1>IMU layout design</h1><img src=\"design.png\" width=\"100%\"><pre>";
   for (char c : text) {
-    if (c == '<') html += "&lt;";
-    else if (c == '>') html += "&gt;";
-    else if (c == '&') html += "&amp;";
-    else html += c;
+    if (c == '<')
+      html += "&lt;";
+    else if (c == '>')
+      html += "&gt;";
+    else if (c == '&')
+      html += "&amp;";
+    else
+      html += c;
   }
   html += "</pre><p>Method and validation: docs/design.md.</p></body></html>\n";
   rundir::write_file_atomic(d / "report.html", html);
@@ -485,8 +512,9 @@ void add_design_command(CLI::App& app) {
                   "IMU grade: mems, tactical, or a file with a scenario's [sensors] table "
                   "(default mems)");
   cmd->add_option("--gnss", a->gnss, "GNSS σ horizontal, σ vertical (m) and rate (Hz): H,V,RATE");
-  cmd->add_option("--imus", a->imus, "IMUs to choose among the candidates (default: as many as "
-                                     "the vessel has)");
+  cmd->add_option("--imus", a->imus,
+                  "IMUs to choose among the candidates (default: as many as "
+                  "the vessel has)");
   cmd->add_option("--candidates", a->candidates,
                   "CSV of candidate points: x,y,z (m) [,roll,pitch,yaw (deg)]")
       ->check(CLI::ExistingFile);
@@ -496,8 +524,9 @@ void add_design_command(CLI::App& app) {
   cmd->add_option("--window", a->window,
                   "Scored window, s (the lowest frequency is 1/window; default 600)");
   cmd->add_flag("--json", a->json, "Print the prediction as JSON (SI units)");
-  cmd->add_option("-o,--out", a->out, "Write the table, JSON, figure, report.html and the "
-                                      "optimum's vessel.toml into this directory");
+  cmd->add_option("-o,--out", a->out,
+                  "Write the table, JSON, figure, report.html and the "
+                  "optimum's vessel.toml into this directory");
   cmd->callback([a] { design_command(*a); });
 }
 

@@ -45,7 +45,8 @@ TEST(DesignOptimize, FindsTheBruteForceOptimum) {
     EXPECT_LE(r.ranking[k - 1].criterion, r.ranking[k].criterion);
     EXPECT_NE(r.ranking[k - 1].members, r.ranking[k].members);
   }
-  for (const design::RankedLayout& x : r.ranking) EXPECT_GE(x.worst_one_lost, x.criterion);
+  for (const design::RankedLayout& x : r.ranking)
+    EXPECT_GE(x.worst_one_lost, x.criterion);
 }
 
 TEST(DesignOptimize, ThreeImusAndRefusals) {
@@ -59,14 +60,17 @@ TEST(DesignOptimize, ThreeImusAndRefusals) {
   // With one of three lost the aided pipeline cannot run.
   EXPECT_TRUE(std::isinf(r.ranking.front().worst_one_lost));
   o.imus = 2;
-  EXPECT_THROW(design::optimize_layout(model, points(), design::paper_case_spread(), o), InputError);
+  EXPECT_THROW(design::optimize_layout(model, points(), design::paper_case_spread(), o),
+               InputError);
   o.imus = 11;
-  EXPECT_THROW(design::optimize_layout(model, points(), design::paper_case_spread(), o), InputError);
+  EXPECT_THROW(design::optimize_layout(model, points(), design::paper_case_spread(), o),
+               InputError);
 }
 
 TEST(DesignOptimize, PathsOfTheAidedPipelinesOnly) {
   const design::DesignModel model(oden_vessel(), mems_white());
-  const design::LayoutPrediction p = model.predict({{1.6, 0.97, -0.6}, {33, -1.25, 5}, {-15.2, -10, 7}, {-47.81, 3.975, 1}});
+  const design::LayoutPrediction p =
+      model.predict({{1.6, 0.97, -0.6}, {33, -1.25, 5}, {-15.2, -10, 7}, {-47.81, 3.975, 1}});
   for (size_t k = 0; k < design::kPaths; ++k) {
     EXPECT_GT(p.aided.path_sigma[0][1][k], 0.0);
     EXPECT_TRUE(std::isnan(p.paper.path_sigma[0][1][k]));

@@ -32,7 +32,8 @@ design::SensorNoise white_sensors() {
 
 std::vector<Vec3> lever_arms(const VesselParams& v) {
   std::vector<Vec3> l;
-  for (const ImuMount& m : v.imus) l.push_back(m.lever_arm_b);
+  for (const ImuMount& m : v.imus)
+    l.push_back(m.lever_arm_b);
   return l;
 }
 
@@ -127,7 +128,8 @@ TEST(DesignPrediction, AgreesWithTheAidedPipelineOnAStraightTransit) {
       ASSERT_EQ(ta.rows(), tb.rows());
       const auto& t = ta.at("t");
       std::vector<double> e(ta.rows());
-      for (size_t i = 0; i < e.size(); ++i) e[i] = tb.at(col)[i] - ta.at(col)[i];
+      for (size_t i = 0; i < e.size(); ++i)
+        e[i] = tb.at(col)[i] - ta.at(col)[i];
       for (size_t band = 0; band < 3; ++band) {
         const std::vector<double> lp = lowpass_zero_phase(e, design::kBands[band], 100.0);
         double sum = 0.0, sum2 = 0.0;
@@ -150,7 +152,8 @@ TEST(DesignPrediction, AgreesWithTheAidedPipelineOnAStraightTransit) {
         // causal filters, ≤ 17 % for the smoothers: the steady-state RTS form), bound the ratio.
         const double tolerance = c.smooth ? 0.25 : 0.15;
         EXPECT_NEAR(pred / sd, 1.0, tolerance)
-            << (c.smooth ? "smoothed " : "") << design::kDofNames[d] << " " << design::kBandNames[band];
+            << (c.smooth ? "smoothed " : "") << design::kDofNames[d] << " "
+            << design::kBandNames[band];
       }
     }
   }

@@ -15,8 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kVessel = std::string(ICELOAD_SOURCE_DIR) + "/scenarios/examples/analytic_transit/vessel.toml";
-const std::string kCandidates = std::string(ICELOAD_SOURCE_DIR) + "/scenarios/design/oden_candidates.csv";
+const std::string kVessel =
+    std::string(ICELOAD_SOURCE_DIR) + "/scenarios/examples/analytic_transit/vessel.toml";
+const std::string kCandidates =
+    std::string(ICELOAD_SOURCE_DIR) + "/scenarios/design/oden_candidates.csv";
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("iceload_design_" + name);
@@ -66,9 +68,8 @@ TEST(CliDesign, ATacticalGradeAndABetterGnssPredictSmallerErrors) {
 
 TEST(CliDesign, CandidatesGiveARankedOptimumAndAReportDirectory) {
   const fs::path d = scratch("report");
-  const test::CliResult r =
-      test::run_cli("design " + kVessel + " --candidates " + kCandidates + " -o " +
-                    (d / "out").string());
+  const test::CliResult r = test::run_cli("design " + kVessel + " --candidates " + kCandidates +
+                                          " -o " + (d / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("best 4 of 50 candidates"), std::string::npos) << r.output;
   for (const char* f : {"design.txt", "design.json", "design.png", "report.html", "vessel.toml"})
@@ -85,9 +86,8 @@ TEST(CliDesign, CandidatesGiveARankedOptimumAndAReportDirectory) {
   for (const auto& x : j["ranking"])
     EXPECT_GE(x["worst_one_lost"].get<double>(), x["criterion"].get<double>());
   // Deterministic: the same command writes the same prediction.
-  const test::CliResult again =
-      test::run_cli("design " + kVessel + " --candidates " + kCandidates + " -o " +
-                    (d / "again").string());
+  const test::CliResult again = test::run_cli("design " + kVessel + " --candidates " + kCandidates +
+                                              " -o " + (d / "again").string());
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_EQ(slurp(d / "out" / "design.json"), slurp(d / "again" / "design.json"));
   fs::remove_all(d);
@@ -127,10 +127,12 @@ TEST(CliDesign, AGradeFileSetsTheAiding) {
   const fs::path grade = d / "grade.toml";
   std::ofstream(grade) << "[sensors]\ngrade = \"mems\"\ngnss_sigma_horizontal = 0.05\n"
                           "gnss_sigma_vertical = 0.1\ngnss_rate = 10.0\n";
-  const test::CliResult good = test::run_cli("design " + kVessel + " --json --grade " + grade.string());
+  const test::CliResult good =
+      test::run_cli("design " + kVessel + " --json --grade " + grade.string());
   ASSERT_EQ(good.status, 0) << good.output;
   const test::CliResult plain = test::run_cli("design " + kVessel + " --json");
-  const nlohmann::json a = nlohmann::json::parse(good.output), b = nlohmann::json::parse(plain.output);
+  const nlohmann::json a = nlohmann::json::parse(good.output),
+                       b = nlohmann::json::parse(plain.output);
   // RTK-class GNSS at 10 Hz: the aided pipeline's GNSS share falls.
   EXPECT_LT(a["pipelines"]["aided"]["budget"]["N"]["0.2"]["GNSS"].get<double>(),
             b["pipelines"]["aided"]["budget"]["N"]["0.2"]["GNSS"].get<double>());

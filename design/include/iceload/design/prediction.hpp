@@ -40,8 +40,8 @@ struct InertialNoise {
 // What the prediction needs of the sensors: the IMU grade (every IMU alike) and the aiding.
 struct SensorNoise {
   std::string grade = "custom";
-  InertialNoise accel, gyro;  // m/s² and rad/s
-  double imu_rate = 100.0;    // Hz
+  InertialNoise accel, gyro;                                      // m/s² and rad/s
+  double imu_rate = 100.0;                                        // Hz
   double gnss_sigma_horizontal = 0.5, gnss_sigma_vertical = 1.0;  // m, white per fix
   double gnss_rate = 1.0;                                         // Hz
   double heading_sigma = 0.1 * kDegToRad;                         // rad, white per sample
@@ -53,12 +53,12 @@ struct SensorNoise {
 // zero), over a scored window of `window` seconds (the lowest frequency integrated is 1/window:
 // what a window's mean-free error can show).
 struct OperatingPoint {
-  double speed = 6.0;                       // m/s
-  double wind_speed = 10.0;                 // m/s, relative
-  double wind_angle = 30.0 * kDegToRad;     // rad, relative, from the bow
-  double shaft_rpm = 135.0;                 // rev/min, both shafts
-  double window = 600.0;                    // s
-  double settle = 300.0;                    // s of filter operation before the gains are taken
+  double speed = 6.0;                    // m/s
+  double wind_speed = 10.0;              // m/s, relative
+  double wind_angle = 30.0 * kDegToRad;  // rad, relative, from the bow
+  double shaft_rpm = 135.0;              // rev/min, both shafts
+  double window = 600.0;                 // s
+  double settle = 300.0;                 // s of filter operation before the gains are taken
 };
 
 // The scoring's bands (zero-phase low-pass cut-offs, Hz) and the planar DoFs.
@@ -76,13 +76,13 @@ inline constexpr std::array<const char*, kSources> kSourceNames = {
 // load Jacobians.
 inline constexpr int kPaths = 4;
 inline constexpr std::array<const char*, kPaths> kPathNames = {"direct", "attitude", "velocity",
-                                                              "bias estimates"};
+                                                               "bias estimates"};
 
 // σ of the ice-load error (N or N m) per DoF (X, Y, K, N) and band, and the variance per source.
 struct PipelinePrediction {
-  bool available = false;                   // the pipeline can run on this layout
-  std::string why_not;                      // when not
-  std::array<bool, 4> estimated{};          // DoFs the pipeline estimates
+  bool available = false;                        // the pipeline can run on this layout
+  std::string why_not;                           // when not
+  std::array<bool, 4> estimated{};               // DoFs the pipeline estimates
   std::array<std::array<double, 3>, 4> sigma{};  // [dof][band]
   // [dof][band][source]: variances, summing to sigma²
   std::array<std::array<std::array<double, kSources>, 3>, 4> budget{};
@@ -92,7 +92,8 @@ struct PipelinePrediction {
 };
 
 struct LayoutPrediction {
-  double condition_G = 0.0;    // 2-norm condition number of G(l_c), eq. (10)–(11) (paper; 0: < 4 IMUs)
+  double condition_G =
+      0.0;  // 2-norm condition number of G(l_c), eq. (10)–(11) (paper; 0: < 4 IMUs)
   double condition_wls = 0.0;  // of the aided pipeline's least squares A (rows [I −S(l_i)])
   PipelinePrediction paper, aided, aided_smoothed;
 };
@@ -117,10 +118,10 @@ class DesignModel {
 
  private:
   struct Frequency {
-    double f = 0.0, weight = 0.0;      // Hz; quadrature weight (df, both signs of f)
-    std::array<double, 3> band{};      // |L_band(f)|²
-    std::complex<double> lf_causal;    // the causal load filter's response
-    double lf_smoothed = 0.0;          // the load smoother's (real: zero phase)
+    double f = 0.0, weight = 0.0;    // Hz; quadrature weight (df, both signs of f)
+    std::array<double, 3> band{};    // |L_band(f)|²
+    std::complex<double> lf_causal;  // the causal load filter's response
+    double lf_smoothed = 0.0;        // the load smoother's (real: zero phase)
     // Aided: the residual's error per unit of each virtual-accelerometer channel (f₀ x, y, z,
     // α x, y, z), white and bias-shaped; and its rows on the layout-independent sources.
     // Index 0 the whole error, 1 + p its path p alone.
