@@ -279,6 +279,11 @@ Vec6 pressure_load(const HullMesh& mesh, const Vec3& p_n, const Mat3& R_nb, doub
   depth.resize(mesh.vertices.size());
   for (size_t i = 0; i < mesh.vertices.size(); ++i)
     depth[i] = d0 + down_b.dot(mesh.vertices[i]);
+  return pressure_load_heads(mesh, depth, rho, g);
+}
+
+Vec6 pressure_load_heads(const HullMesh& mesh, std::span<const double> depth, double rho,
+                         double g) {
   Vec3 F = Vec3::Zero(), M = Vec3::Zero();
   // −∫ p n dA with p linear: p̄ A n; moment −(∫ p r dA) × n, ∫ζ r dA = A/12 (Σζ_i r_i + Σζ Σr).
   auto add = [&](const Vec3& a, const Vec3& b, const Vec3& e, double za, double zb, double ze) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "iceload/estimator/geometry.hpp"
@@ -99,5 +100,9 @@ MassProperties mass_properties(const VesselParams& vessel, const HullParams& hul
 // in body axes, −∫ p n dA with p = ρ g max(depth, 0), at position p_n (CO, NED) and attitude R_nb.
 // Exact for the (piecewise linear) mesh: triangles are clipped at the free surface.
 Vec6 pressure_load(const HullMesh& mesh, const Vec3& p_n, const Mat3& R_nb, double rho, double g);
+// The same for any pressure given as a head h_i (m, p = ρ g max(h, 0)) at each vertex, linear
+// over each triangle and clipped where h = 0: with h the depth it is the hydrostatic load; with
+// the depth plus a wave's dynamic head, hydrostatics and Froude–Krylov together (seaway.hpp).
+Vec6 pressure_load_heads(const HullMesh& mesh, std::span<const double> head, double rho, double g);
 
 }  // namespace iceload::sim
