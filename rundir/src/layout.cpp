@@ -66,6 +66,16 @@ const std::vector<std::string>& truth_rudder_columns() {
   return c;
 }
 
+const std::vector<std::string>& truth_wave_columns() {
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> v;
+    for (int d = 0; d < 6; ++d)
+      v.push_back(load_column("wave", d));
+    return v;
+  }();
+  return c;
+}
+
 const std::vector<std::string>& truth_load_columns() {
   static const std::vector<std::string> c = [] {
     std::vector<std::string> v{"t"};

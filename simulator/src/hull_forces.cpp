@@ -56,6 +56,33 @@ Vec6 HullForces::restoring(const HullState& s) const {
   return tau;
 }
 
+HullForces::WaveKinematics HullForces::wave_kinematics(const HullState& s, const Seaway& sea,
+                                                       double t) const {
+  const Vec3 cb_n = s.p_n + s.R_nb * Vec3(0.0, 0.0, 0.5 * model_.vessel.ship.draught);
+  Vec3 v_n, a_n;
+  sea.orbital(cb_n, t, v_n, a_n);
+  return {s.R_nb.transpose() * v_n, s.R_nb.transpose() * a_n};
+}
+
+Vec6 HullForces::waves(const HullState& s, const Seaway& sea, double t) const {
+  const Environment& env = model_.vessel.env;
+  const HullMesh& mesh = model_.mesh;
+  thread_local std::vector<double> still, head;
+  still.resize(mesh.vertices.size());
+  head.resize(mesh.vertices.size());
+  // The waves cannot reach a vertex more than the highest crest above the mean surface.
+  double crest = 0.0;
+  for (const WaveComponent& c : sea.components())
+    crest += c.amplitude;
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3 p = s.p_n + s.R_nb * mesh.vertices[i];
+    still[i] = p.z();
+    head[i] = p.z() > -crest ? p.z() + sea.dynamic_head(p, t) : p.z();
+  }
+  return pressure_load_heads(mesh, head, env.water_density, env.gravity) -
+         pressure_load_heads(mesh, still, env.water_density, env.gravity);
+}
+
 namespace {
 
 // Fossen's C_A(ν) ν for a diagonal M_A (6.43)-(6.45), as the integrator applies it.
@@ -69,7 +96,8 @@ Vec6 added_mass_coriolis(const MassProperties& mp, const Vec3& v, const Vec3& w)
 
 }  // namespace
 
-Vec6 HullForces::hydro(const HullState& s, const Vec3& current_b) const {
+Vec6 HullForces::hydro(const HullState& s, const Vec3& current_b,
+                       const WaveKinematics* wave) const {
   const HullForceModel& m = model_;
   const Vec3 v = s.v_b - current_b;  // through the water
   const Vec3& w = s.omega_b;
@@ -91,6 +119,16 @@ Vec6 HullForces::hydro(const HullState& s, const Vec3& current_b) const {
     // M_A ν̇_r + C_A(ν_r) ν_r with ν̇_r = ν̇ + ω × ν_c (a current constant in NED).
     tau -= added_mass_coriolis(m.mass, v, w) - added_mass_coriolis(m.mass, s.v_b, w);
     tau.head<3>() -= m.mass.added_mass.cwiseProduct(w.cross(current_b));
+  }
+  if (wave) {
+    // Relative to the orbital motion as well (after the current's correction above): C_A on
+    // ν_r − ν_w instead of ν_r, the heave damping on the relative heave velocity, and
+    // M_A a_w, the added mass carried along by the water's acceleration.
+    const Vec3 vw = v - wave->velocity_b;
+    tau -= added_mass_coriolis(m.mass, vw, w) - added_mass_coriolis(m.mass, v, w);
+    tau(2) += m.c_heave * wave->velocity_b.z() +
+              m.c_heave_quad * (std::abs(v.z()) * v.z() - std::abs(vw.z()) * vw.z());
+    tau.head<3>() += m.mass.added_mass.cwiseProduct(wave->acceleration_b);
   }
   return tau;
 }

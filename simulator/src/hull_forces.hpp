@@ -8,6 +8,7 @@
 
 #include "iceload/simulator/hull.hpp"
 #include "iceload/simulator/options.hpp"
+#include "iceload/simulator/seaway.hpp"
 #include "iceload/simulator/state.hpp"
 #include "ship_physics.hpp"
 
@@ -31,9 +32,22 @@ class HullForces {
   explicit HullForces(const SimOptions& opt);
   // Hydrostatic pressure and gravity at the hull's pose, body axes about CO.
   Vec6 restoring(const HullState& s) const;
+  // The incident waves' pressure load (Froude–Krylov): the pressure of the still-water depth plus
+  // the waves' dynamic head, integrated on the wetted surface under the wave, minus the
+  // hydrostatic load of restoring() — so that the two are not counted twice. Body axes about CO.
+  Vec6 waves(const HullState& s, const Seaway& sea, double t) const;
   // The hydrodynamic load on the water-relative velocity (current_b: the current at the hull,
   // body axes), with the added-mass terms of the current (Fossen 2021, §10.3) when it flows.
-  Vec6 hydro(const HullState& s, const Vec3& current_b) const;
+  // With waves, `wave` is the water's orbital motion at the hull's centre of buoyancy (body axes):
+  // the radiation terms (added-mass Coriolis and Munk, heave damping) then act on the velocity
+  // relative to it and the added mass follows the water's acceleration (the long-wave part of
+  // diffraction), so that a hull riding a long swell feels no false Munk moment.
+  struct WaveKinematics {
+    Vec3 velocity_b = Vec3::Zero(), acceleration_b = Vec3::Zero();
+  };
+  Vec6 hydro(const HullState& s, const Vec3& current_b, const WaveKinematics* wave = nullptr) const;
+  // The orbital motion at the centre of buoyancy (taken at half the draught below CO).
+  WaveKinematics wave_kinematics(const HullState& s, const Seaway& sea, double t) const;
   // The wind load on the air velocity relative to CO (body axes), with the roll and pitch moments
   // of the wind-area centre height.
   Vec6 wind(const Vec3& air_b) const;

@@ -52,7 +52,7 @@ HullAcceleration Integrator::step(const LoadSet& L, long k, HullState& s) const 
   Vec6 C_RB, C_A;  // Fossen (6.43)-(6.45) applied to ν
   C_RB << mp.mass * w.cross(v), w.cross(Iw);
   C_A << w.cross(Av), v.cross(Av) + w.cross(Aw);
-  Vec6 tau_ext = L.ice + L.hydro + L.restoring + L.prop + L.wind;
+  Vec6 tau_ext = L.ice + L.hydro + L.restoring + L.prop + L.wind + L.wave;
   const Vec6 nu_dot = (tau_ext - C_RB - C_A).cwiseQuotient(model_.M_diag);
   HullAcceleration out;
   out.added_mass = -M_A_diag.cwiseProduct(nu_dot) - C_A;  // the radiation load on the hull

@@ -17,6 +17,11 @@ MetoceanModel make_model(const SimOptions& opt, double dt) {
   m.q_speed = m.wind.gust_sigma * std::sqrt(1.0 - m.phi_speed * m.phi_speed);
   m.q_dir = m.wind.direction_sigma * std::sqrt(1.0 - m.phi_dir * m.phi_dir);
   m.current = opt.truth.current;
+  if (opt.waves.enabled) {
+    const uint64_t seed =
+        opt.waves.seed > 0 ? static_cast<uint64_t>(opt.waves.seed) : stream_seed(opt.run.seed, 10);
+    m.seaway.emplace(opt.waves.sea, seed, opt.vessel.env.gravity);
+  }
   m.dt = dt;
   return m;
 }

@@ -4,8 +4,11 @@
 // the current; the ice is carried in it (the contacts run in the water's frame, World).
 #pragma once
 
+#include <optional>
 #include "iceload/simulator/options.hpp"
+
 #include "iceload/simulator/random.hpp"
+#include "iceload/simulator/seaway.hpp"
 #include "iceload/simulator/state.hpp"
 
 namespace iceload::sim {
@@ -17,7 +20,8 @@ struct MetoceanModel {
   double phi_speed = 0.0, q_speed = 0.0;  // x_{k+1} = φ x_k + q w_k, m/s
   double phi_dir = 0.0, q_dir = 0.0;      // rad
   CurrentParams current;
-  double dt = 0.01;  // s, one substep
+  std::optional<Seaway> seaway;  // [waves]: drawn once from the wave seed (stream 10)
+  double dt = 0.01;              // s, one substep
 };
 
 struct MetoceanState {
@@ -39,6 +43,8 @@ class Metocean {
   // The current (NED, m/s) and how far the water has moved since t = 0 (m), after the substep.
   const Vec3& current_n() const { return state_.current_n; }
   const Vec3& water_offset_n() const { return state_.water_offset_n; }
+  // The seaway, or null in calm water.
+  const Seaway* seaway() const { return model_.seaway ? &*model_.seaway : nullptr; }
   const MetoceanModel& model() const { return model_; }
   const MetoceanState& state() const { return state_; }
 

@@ -150,12 +150,17 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
     for (const std::string& c : rundir::truth_rudder_columns())
       load_columns.push_back(c);
   }
+  const bool waves_logged = o.waves.enabled;
+  if (waves_logged) {
+    for (const std::string& c : rundir::truth_wave_columns())
+      load_columns.push_back(c);
+  }
   CsvWriter loads(dir / rundir::kTruthLoadsFile, load_columns, comment);
 
   RunSummary sum;
   const long steps = std::lround(o.run.duration * o.run.physics_rate);
   const long progress_every = std::max(1L, std::lround(o.run.physics_rate));
-  std::array<double, 48> row{};  // the widest: t, 37 loads, 3 rudder columns
+  std::array<double, 48> row{};  // the widest: t, 37 loads, 3 rudder and 6 wave columns
   long truth_rows = 0;
   // The scene for the report (rundir/scene.hpp), at its own rate.
   std::optional<rundir::SceneRecorder> scene;
@@ -210,9 +215,16 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
       std::copy(s.motion.begin(), s.motion.end(), row.begin() + 1);
       motion.row(std::span<const double>(row.data(), 1 + s.motion.size()));
       std::copy(s.loads.begin(), s.loads.end(), row.begin() + 1);
-      std::copy(s.rudder.begin(), s.rudder.end(), row.begin() + 1 + s.loads.size());
-      loads.row(std::span<const double>(
-          row.data(), 1 + s.loads.size() + (shafts_logged ? s.rudder.size() : 0)));
+      size_t width = 1 + s.loads.size();
+      if (shafts_logged) {
+        std::copy(s.rudder.begin(), s.rudder.end(), row.begin() + static_cast<long>(width));
+        width += s.rudder.size();
+      }
+      if (waves_logged) {
+        std::copy(s.wave.begin(), s.wave.end(), row.begin() + static_cast<long>(width));
+        width += s.wave.size();
+      }
+      loads.row(std::span<const double>(row.data(), width));
       for (int d = 0; d < 6; ++d) {
         sum.mean_ice[d] += s.loads[d];
         sum.mean_hydro[d] += s.loads[6 + d];

@@ -159,6 +159,22 @@ void read_ice(TomlTable& t, IceFieldParams& p) {
   t.finish();
 }
 
+// [waves]: a JONSWAP seaway (seaway.hpp); present means on unless `enabled = false`.
+void read_waves(TomlTable& t, WaveParams& w) {
+  w.enabled = true;
+  t.read("enabled", w.enabled);
+  SeawayParams& s = w.sea;
+  t.read("hs", s.hs, 0.01, 20.0);
+  t.read("tp", s.tp, 1.0, 30.0);
+  t.read("gamma", s.gamma, 1.0, 10.0);
+  read_deg(t, "direction", s.direction, -360.0, 360.0);
+  t.read("spreading", s.spreading, 0.0, 100.0);
+  t.read("components", s.components, 8, 2000);
+  t.read("regular", s.regular);
+  t.read("seed", w.seed, 0, 2147483647);
+  t.finish();
+}
+
 void read_sensors(TomlTable& t, SensorParams& s, double physics_rate) {
   std::string grade = s.imu.name;
   t.read("grade", grade);
@@ -433,6 +449,10 @@ void read_scenario_tables(TomlTable& root, SimOptions& o) {
   read_hull(hull, o.hull);
   TomlTable truth = root.table("truth");
   read_truth(truth, o.truth);
+  if (root.has("waves")) {
+    TomlTable waves = root.table("waves");
+    read_waves(waves, o.waves);
+  }
   TomlTable solver = root.table("solver");
   solver.read("contact_rate", o.solver.contact_rate, 10.0, 2000.0);
   solver.read("iterations", o.solver.iterations, 1, 100);

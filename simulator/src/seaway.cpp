@@ -36,6 +36,11 @@ Seaway::Seaway(const SeawayParams& p, uint64_t seed, double g) : p_(p) {
   if (p.components < 8) throw InputError("waves: at least 8 components");
   if (!(p.omega_lo_factor > 0.0 && p.omega_hi_factor > p.omega_lo_factor))
     throw InputError("waves: the frequency range must be 0 < lo < hi");
+  if (p.regular) {  // one component, phase 0: height hs, period tp
+    *this = regular(0.5 * p.hs, p.tp, p.direction, g);
+    p_ = p;
+    return;
+  }
   Rng rng(seed);
   const double wp = 2.0 * kPi / p.tp;
   const double lo = p.omega_lo_factor * wp, hi = p.omega_hi_factor * wp;
@@ -102,6 +107,22 @@ double Seaway::dynamic_head(const Vec3& p_n, double t) const {
     h += c.amplitude * std::exp(-c.k * zeta) *
          std::cos(c.omega * t - c.k * c.heading_n.dot(ne) + c.phase);
   return h;
+}
+
+void Seaway::orbital(const Vec3& p_n, double t, Vec3& velocity_n, Vec3& acceleration_n) const {
+  const double zeta = std::max(p_n.z(), 0.0);
+  const Vec2 ne = p_n.head<2>();
+  velocity_n.setZero();
+  acceleration_n.setZero();
+  for (const WaveComponent& c : c_) {
+    const double theta = c.omega * t - c.k * c.heading_n.dot(ne) + c.phase;
+    const double wa = c.omega * c.amplitude * std::exp(-c.k * zeta);
+    const double cs = std::cos(theta), sn = std::sin(theta);
+    velocity_n.head<2>() += wa * cs * c.heading_n;
+    velocity_n.z() += wa * sn;
+    acceleration_n.head<2>() -= c.omega * wa * sn * c.heading_n;
+    acceleration_n.z() += c.omega * wa * cs;
+  }
 }
 
 }  // namespace iceload::sim

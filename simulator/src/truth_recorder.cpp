@@ -14,6 +14,7 @@ void TruthRecorder::record(long n, const HullState& s, const Vec3& a_b, const Ve
   S.loads.restoring += loads.restoring;
   S.loads.added_mass += loads.added_mass;
   S.loads.rudder += loads.rudder;
+  S.loads.wave += loads.wave;
   S.contacts += loads.contacts;
   ++S.count;
   if (n % every_ != 0) return;
@@ -32,6 +33,8 @@ void TruthRecorder::record(long n, const HullState& s, const Vec3& a_b, const Ve
   out.loads[c] = S.contacts * inv;
   const Vec3 rudder = S.loads.rudder * inv;
   out.rudder = {rudder.x(), rudder.y(), rudder.z()};
+  for (int d = 0; d < 6; ++d)
+    out.wave[static_cast<size_t>(d)] = S.loads.wave[d] * inv;
   S = TruthSums{};
 }
 

@@ -92,7 +92,12 @@ void World::step() {
   // forces: the loads of the hull's own state, the propellers and the wind, on the water- and
   // air-relative velocities
   w.loads.restoring = w.hull_forces.restoring(w.hull);
-  w.loads.hydro = w.hull_forces.hydro(w.hull, current_b);
+  std::optional<HullForces::WaveKinematics> orbital;
+  if (const Seaway* sea = w.metocean.seaway()) {
+    w.loads.wave = w.hull_forces.waves(w.hull, *sea, t);
+    orbital = w.hull_forces.wave_kinematics(w.hull, *sea, t);
+  }
+  w.loads.hydro = w.hull_forces.hydro(w.hull, current_b, orbital ? &*orbital : nullptr);
   w.loads.prop = w.propulsion.load(w.hull, current_b);
   w.loads.rudder = w.propulsion.state().rudder_xyn;
   w.loads.wind = w.hull_forces.wind(relative_wind_b(w.hull, wind_n, Vec3::Zero()));

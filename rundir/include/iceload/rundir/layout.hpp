@@ -77,6 +77,9 @@ const std::vector<std::string>& truth_load_columns();
 // Optional columns of truth/loads.csv after those: the rudders' share of prop_X, prop_Y, prop_N
 // (the simulator writes them with its independent truth).
 const std::vector<std::string>& truth_rudder_columns();  // rudder_X, rudder_Y, rudder_N
+// After those, with the scenario's [waves]: the incident waves' Froude–Krylov load, part of the
+// total the hull feels (a load of its own, like ice_*: Newton's law sums every component).
+const std::vector<std::string>& truth_wave_columns();  // wave_X … wave_N
 inline constexpr std::array<const char*, 6> kTruthLoadComponents = {
     "ice", "hydro", "prop", "wind", "restoring", "added_mass"};
 

@@ -9,6 +9,7 @@
 #include "iceload/estimator/vessel.hpp"
 #include "iceload/simulator/hull.hpp"
 #include "iceload/simulator/ice_field.hpp"
+#include "iceload/simulator/seaway.hpp"
 #include "iceload/simulator/sensors.hpp"
 #include "iceload/simulator/truth.hpp"
 
@@ -102,6 +103,7 @@ struct SimOptions {
   SensorParams sensors;
   AutopilotParams autopilot;
   WindFieldParams wind;
+  WaveParams waves;  // calm water by default
   RunParams run;
   SolverParams solver;
 };

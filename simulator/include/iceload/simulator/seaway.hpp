@@ -30,7 +30,8 @@ struct SeawayParams {
   double gamma = 0.0;            // peak enhancement; 0: DNV's rule (jonswap_gamma_dnv)
   double direction = 0.0;        // rad, where the waves come from, clockwise from north
   double spreading = 0.0;        // s of cos-2s spreading; 0: long-crested
-  int components = 200;          // frequencies
+  int components = 100;          // frequencies (the cost of the hull's wave load is in proportion)
+  bool regular = false;          // one regular wave of height H = hs and period tp instead
   double omega_lo_factor = 0.5;  // ω_lo = factor · ω_p
   double omega_hi_factor = 4.0;  // ω_hi = factor · ω_p
 };
@@ -47,6 +48,13 @@ struct WaveComponent {
   double k = 0.0;                   // rad/m, ω²/g
   double phase = 0.0;               // rad
   Vec2 heading_n = Vec2(1.0, 0.0);  // unit vector (north, east) the component travels along
+};
+
+// The scenario's [waves] (docs/simulator.md, "Waves"): calm water unless enabled.
+struct WaveParams {
+  bool enabled = false;
+  SeawayParams sea;
+  int seed = 0;  // the wave field's own seed; 0: stream 10 of the run's seed
 };
 
 // A realised seaway: read-only after construction.
@@ -68,6 +76,11 @@ class Seaway {
   double elevation(const Vec2& ne, double t) const;
   // Dynamic pressure head p_d / (ρ g) (m) at the NED point p_n (z down from the mean surface).
   double dynamic_head(const Vec3& p_n, double t) const;
+  // The water's orbital velocity and acceleration (NED, m/s and m/s²) at p_n (below the mean
+  // surface; held at it above): u = ω a e^{−kζ} cos θ along the component's heading,
+  // w_down = ω a e^{−kζ} sin θ, θ = ω t − k·x + ε (from the potential whose pressure is
+  // dynamic_head's).
+  void orbital(const Vec3& p_n, double t, Vec3& velocity_n, Vec3& acceleration_n) const;
 
  private:
   Seaway() = default;

@@ -33,7 +33,8 @@ struct LoadSet {
   Vec6 wind = Vec6::Zero();        // Blendermann (or eqs. (37)-(38)), roll/pitch of the wind centre
   Vec6 added_mass = Vec6::Zero();  // −M_A ν̇ − C_A(ν) ν
   Vec3 rudder = Vec3::Zero();      // X, Y, N of the rudders: part of prop (independent truth)
-  Vec6 total() const { return ice + hydro + restoring + prop + wind + added_mass; }
+  Vec6 wave = Vec6::Zero();        // the incident waves' Froude–Krylov load ([waves])
+  Vec6 total() const { return ice + hydro + restoring + prop + wind + added_mass + wave; }
   int contacts = 0;  // hull contact points with a positive normal impulse
 };
 
@@ -59,6 +60,7 @@ struct Samples {
   std::array<double, 18> motion{};  // truth/motion.csv after t
   std::array<double, 37> loads{};   // truth/loads.csv after t
   std::array<double, 3> rudder{};   // rudder_X, rudder_Y, rudder_N (independent truth only)
+  std::array<double, 6> wave{};     // wave_X … wave_N ([waves] only)
 };
 
 }  // namespace iceload::sim
