@@ -25,6 +25,28 @@ HullForceModel make_model(const SimOptions& opt) {
     m.mass.added_mass.y() = a.y();
     m.mass.added_inertia.z() = a.z();
   }
+  // L_BWL from the mesh's waterline: where the triangles cross z = 0, from the foremost point
+  // aft to the first reaching 95 % of the largest half-breadth.
+  {
+    std::vector<Vec2> wl;
+    for (const auto& t : m.mesh.triangles)
+      for (int e = 0; e < 3; ++e) {
+        const Vec3& a = m.mesh.vertices[static_cast<size_t>(t[static_cast<size_t>(e)])];
+        const Vec3& b = m.mesh.vertices[static_cast<size_t>(t[static_cast<size_t>((e + 1) % 3)])];
+        if ((a.z() < 0.0) == (b.z() < 0.0)) continue;
+        const Vec3 q = a + (b - a) * (a.z() / (a.z() - b.z()));
+        wl.emplace_back(q.x(), std::abs(q.y()));
+      }
+    std::sort(wl.begin(), wl.end(), [](const Vec2& p, const Vec2& q) { return p.x() > q.x(); });
+    double half = 0.0;
+    for (const Vec2& p : wl)
+      half = std::max(half, p.y());
+    for (const Vec2& p : wl)
+      if (p.y() >= 0.95 * half) {
+        m.bow_length_95 = wl.front().x() - p.x();
+        break;
+      }
+  }
   const MassProperties& mp = m.mass;
   const Hydrostatics& hs = m.hydrostatics;
   Vec6 M_diag;  // M_RB + M_A
@@ -58,7 +80,7 @@ Vec6 HullForces::restoring(const HullState& s) const {
 
 HullForces::WaveKinematics HullForces::wave_kinematics(const HullState& s, const Seaway& sea,
                                                        double t) const {
-  const Vec3 cb_n = s.p_n + s.R_nb * Vec3(0.0, 0.0, 0.5 * model_.vessel.ship.draught);
+  const Vec3 cb_n = s.p_n + s.R_nb * model_.hydrostatics.centre_of_buoyancy;
   Vec3 v_n, a_n;
   sea.orbital(cb_n, t, v_n, a_n);
   return {s.R_nb.transpose() * v_n, s.R_nb.transpose() * a_n};
@@ -79,8 +101,19 @@ Vec6 HullForces::waves(const HullState& s, const Seaway& sea, double t) const {
     still[i] = p.z();
     head[i] = p.z() > -crest ? p.z() + sea.dynamic_head(p, t) : p.z();
   }
-  return pressure_load_heads(mesh, head, env.water_density, env.gravity) -
-         pressure_load_heads(mesh, still, env.water_density, env.gravity);
+  Vec6 tau = pressure_load_heads(mesh, head, env.water_density, env.gravity) -
+             pressure_load_heads(mesh, still, env.water_density, env.gravity);
+  tau(0) -= mean_added_resistance(s, sea);
+  return tau;
+}
+
+double HullForces::mean_added_resistance(const HullState& s, const Seaway& sea) const {
+  // Off the bow: the waves' direction (from) against the heading, wrapped to ±π.
+  const double beta = std::remainder(sea.params().direction - s.euler.z(), 2.0 * kPi);
+  if (std::abs(beta) > 0.25 * kPi || !(model_.bow_length_95 > 0.0)) return 0.0;
+  const Environment& env = model_.vessel.env;
+  const double B = model_.vessel.ship.beam, hs = sea.params().hs;
+  return env.water_density * env.gravity * hs * hs * B * std::sqrt(B / model_.bow_length_95) / 16.0;
 }
 
 namespace {

@@ -25,6 +25,7 @@ struct HullForceModel {
   double c_heave = 0.0, c_roll = 0.0, c_pitch = 0.0;  // linear damping, N s/m, N m s
   double c_heave_quad = 0.0, k_roll_quad = 0.0;       // quadratic drag, N s²/m², N m s²
   std::optional<ShipPhysics> ship;                    // the independent truth (absent: estimator)
+  double bow_length_95 = 0.0;  // L_BWL: the waterline from the stem to 95 % of the beam, m (mesh)
 };
 
 class HullForces {
@@ -32,9 +33,10 @@ class HullForces {
   explicit HullForces(const SimOptions& opt);
   // Hydrostatic pressure and gravity at the hull's pose, body axes about CO.
   Vec6 restoring(const HullState& s) const;
-  // The incident waves' pressure load (Froude–Krylov): the pressure of the still-water depth plus
-  // the waves' dynamic head, integrated on the wetted surface under the wave, minus the
-  // hydrostatic load of restoring() — so that the two are not counted twice. Body axes about CO.
+  // The waves' load: the incident waves' pressure (Froude–Krylov: the still-water depth plus the
+  // waves' dynamic head, integrated on the wetted surface under the wave, minus the hydrostatic
+  // load of restoring(), so that the two are not counted twice) plus the mean added resistance
+  // in head seas (mean_added_resistance). Body axes about CO.
   Vec6 waves(const HullState& s, const Seaway& sea, double t) const;
   // The hydrodynamic load on the water-relative velocity (current_b: the current at the hull,
   // body axes), with the added-mass terms of the current (Fossen 2021, §10.3) when it flows.
@@ -46,7 +48,11 @@ class HullForces {
     Vec3 velocity_b = Vec3::Zero(), acceleration_b = Vec3::Zero();
   };
   Vec6 hydro(const HullState& s, const Vec3& current_b, const WaveKinematics* wave = nullptr) const;
-  // The orbital motion at the centre of buoyancy (taken at half the draught below CO).
+  // The mean added resistance in waves, STAwave-1 (ITTC 7.5-04-01-01.1): R = ρ g H_s² B
+  // √(B / L_BWL) / 16 for waves within ±45° of the bow, 0 outside the method's range (a lower
+  // bound there); N, positive (it acts astern).
+  double mean_added_resistance(const HullState& s, const Seaway& sea) const;
+  // The orbital motion at the still-water centre of buoyancy.
   WaveKinematics wave_kinematics(const HullState& s, const Seaway& sea, double t) const;
   // The wind load on the air velocity relative to CO (body axes), with the roll and pitch moments
   // of the wind-area centre height.

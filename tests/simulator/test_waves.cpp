@@ -6,6 +6,7 @@
 
 #include "iceload/simulator/run.hpp"
 #include "sim_support.hpp"
+#include "simulator/src/hull_forces.hpp"
 
 namespace iceload::sim {
 namespace {
@@ -121,6 +122,26 @@ TEST(Waves, HeaveAndPitchFollowALongSwell) {
       EXPECT_NEAR(0.5 * (th_hi - th_lo) / (k * a), 1.0, 0.08)
           << speed << " m/s, " << period << " s";
     }
+}
+
+// The mean added resistance (STAwave-1, ITTC 7.5-04-01-01.1): ρ g H_s² B √(B/L_BWL) / 16 within
+// ±45° of the bow, nothing outside; L_BWL from the mesh's waterline, a bow's length.
+TEST(Waves, MeanAddedResistanceInHeadSeasOnly) {
+  const SimOptions o = head_sea(2.0, 9.0);
+  const HullForces hf(o);
+  const double L_bwl = hf.model().bow_length_95;
+  EXPECT_GT(L_bwl, 5.0);
+  EXPECT_LT(L_bwl, 0.5 * hf.model().vessel.ship.length_waterline);
+  const double B = hf.model().vessel.ship.beam;
+  const double r_aw = 1025.0 * 9.81 * 4.0 * B * std::sqrt(B / L_bwl) / 16.0;
+  HullState s = World(o).hull();
+  for (double heading_deg : {0.0, 30.0, -44.0, 46.0, 90.0, 180.0, 330.0}) {
+    s.euler.z() = heading_deg * kDegToRad;
+    SeawayParams p = o.waves.sea;
+    const Seaway sea(p, 1, 9.81);
+    const double expected = std::abs(std::remainder(heading_deg, 360.0)) <= 45.0 ? r_aw : 0.0;
+    EXPECT_NEAR(hf.mean_added_resistance(s, sea), expected, 1e-9 * r_aw) << heading_deg;
+  }
 }
 
 }  // namespace
