@@ -193,38 +193,43 @@ std::string budget_table(const design::PipelinePrediction& q, const char* name) 
   return s;
 }
 
-nlohmann::json pipeline_json(const design::PipelinePrediction& q) {
-  nlohmann::json j = nlohmann::json::object();
+// The JSON of one pipeline: σ per DoF and band (the schema), the budget per source, or
+// the σ per path (aided pipelines), apart so that "pipelines" holds DoFs only.
+enum class JsonPart { sigma, budget, paths };
+nlohmann::json pipeline_json(const design::PipelinePrediction& q, JsonPart part) {
   if (!q.available) return nlohmann::json{{"available", false}, {"why_not", q.why_not}};
-  for (int d = 0; d < 4; ++d) {
-    if (!q.estimated[static_cast<size_t>(d)]) continue;
-    nlohmann::json dof, budget;
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t d = 0; d < 4; ++d) {
+    if (!q.estimated[d]) continue;
+    nlohmann::json dof;
     for (size_t b = 0; b < design::kBands.size(); ++b) {
-      dof[design::kBandNames[b]] = q.sigma[static_cast<size_t>(d)][b];
-      nlohmann::json sources;
-      for (int k = 0; k < design::kSources; ++k)
-        sources[design::kSourceNames[static_cast<size_t>(k)]] =
-            std::sqrt(q.budget[static_cast<size_t>(d)][b][static_cast<size_t>(k)]);
-      budget[design::kBandNames[b]] = sources;
-      if (std::isfinite(q.path_sigma[static_cast<size_t>(d)][b][0])) {
-        nlohmann::json paths;
-        for (int k = 0; k < design::kPaths; ++k)
-          paths[design::kPathNames[static_cast<size_t>(k)]] =
-              q.path_sigma[static_cast<size_t>(d)][b][static_cast<size_t>(k)];
-        j["paths"][design::kDofNames[static_cast<size_t>(d)]][design::kBandNames[b]] = paths;
+      const char* band = design::kBandNames[b];
+      if (part == JsonPart::sigma) {
+        dof[band] = q.sigma[d][b];
+      } else if (part == JsonPart::budget) {
+        for (size_t k = 0; k < design::kSources; ++k)
+          dof[band][design::kSourceNames[k]] = std::sqrt(q.budget[d][b][k]);
+      } else {
+        if (!std::isfinite(q.path_sigma[d][b][0])) return nullptr;
+        for (size_t k = 0; k < design::kPaths; ++k)
+          dof[band][design::kPathNames[k]] = q.path_sigma[d][b][k];
       }
     }
-    j[design::kDofNames[static_cast<size_t>(d)]] = dof;
-    j["budget"][design::kDofNames[static_cast<size_t>(d)]] = budget;
+    j[design::kDofNames[d]] = dof;
   }
   return j;
 }
 
 nlohmann::json prediction_json(const design::LayoutPrediction& p, const std::vector<Vec3>& l) {
   nlohmann::json j;
-  j["pipelines"]["paper"] = pipeline_json(p.paper);
-  j["pipelines"]["aided"] = pipeline_json(p.aided);
-  j["pipelines"]["aided_smoothed"] = pipeline_json(p.aided_smoothed);
+  const std::array<std::pair<const char*, const design::PipelinePrediction*>, 3> pipes = {
+      {{"paper", &p.paper}, {"aided", &p.aided}, {"aided_smoothed", &p.aided_smoothed}}};
+  for (const auto& [name, q] : pipes) {
+    j["pipelines"][name] = pipeline_json(*q, JsonPart::sigma);
+    j["budget"][name] = pipeline_json(*q, JsonPart::budget);
+    const nlohmann::json paths = pipeline_json(*q, JsonPart::paths);
+    if (!paths.is_null()) j["paths"][name] = paths;
+  }
   j["condition"] = {{"G", p.condition_G}, {"least_squares", p.condition_wls}};
   nlohmann::json arms = nlohmann::json::array();
   for (const Vec3& x : l)

@@ -50,6 +50,13 @@ TEST(CliDesign, JsonHasEveryPipelineDofAndBandInSiUnits) {
   EXPECT_LT(j["pipelines"]["aided"]["X"]["0.05"].get<double>(),
             j["pipelines"]["aided"]["X"]["1"].get<double>());
   EXPECT_GT(j["condition"]["G"].get<double>(), 1.0);
+  // "pipelines" holds the DoFs alone (the schema scripts read); budget and paths stand apart.
+  for (const char* p : {"paper", "aided", "aided_smoothed"})
+    for (const auto& [key, value] : j["pipelines"][p].items())
+      EXPECT_TRUE(key == "X" || key == "Y" || key == "K" || key == "N") << p << ": " << key;
+  EXPECT_GT(j["budget"]["aided"]["X"]["0.2"]["gyro noise"].get<double>(), 0.0);
+  EXPECT_GT(j["paths"]["aided"]["X"]["0.2"]["attitude"].get<double>(), 0.0);
+  EXPECT_FALSE(j["paths"].contains("paper"));
   EXPECT_FALSE(j["not_predicted"].empty());
 }
 
@@ -134,8 +141,8 @@ TEST(CliDesign, AGradeFileSetsTheAiding) {
   const nlohmann::json a = nlohmann::json::parse(good.output),
                        b = nlohmann::json::parse(plain.output);
   // RTK-class GNSS at 10 Hz: the aided pipeline's GNSS share falls.
-  EXPECT_LT(a["pipelines"]["aided"]["budget"]["N"]["0.2"]["GNSS"].get<double>(),
-            b["pipelines"]["aided"]["budget"]["N"]["0.2"]["GNSS"].get<double>());
+  EXPECT_LT(a["budget"]["aided"]["N"]["0.2"]["GNSS"].get<double>(),
+            b["budget"]["aided"]["N"]["0.2"]["GNSS"].get<double>());
   fs::remove_all(d);
 }
 

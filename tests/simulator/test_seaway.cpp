@@ -47,8 +47,8 @@ TEST(Seaway, RealisedSurfaceFollowsTheSpectrum) {
       SeawayParams p;
       p.hs = 2.0;
       p.tp = 9.0;
-      p.gamma = 3.3;  // JONSWAP's mean: a peak to find (DNV's rule gives 1 here, a flat top)
-    p.components = 200;  // two or three per 9-bin window of the periodogram
+      p.gamma = 3.3;       // JONSWAP's mean: a peak to find (DNV's rule gives 1 here, a flat top)
+      p.components = 200;  // two or three per 9-bin window of the periodogram
       p.spreading = spreading;
       const Seaway sea(p, seed, kG);
       EXPECT_NEAR(sea.m0(), p.hs * p.hs / 16.0, 0.03 * p.hs * p.hs / 16.0);
