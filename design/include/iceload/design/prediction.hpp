@@ -113,9 +113,6 @@ class DesignModel {
   // What the prediction leaves out, for the report.
   static std::vector<std::string> caveats();
 
-  // One signal's spectrum: complex coefficients on the independent unit white sources.
-  using Row = Eigen::RowVectorXcd;
-
  private:
   struct Frequency {
     double f = 0.0, weight = 0.0;    // Hz; quadrature weight (df, both signs of f)
