@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "narrowphase.hpp"
@@ -122,6 +123,7 @@ ContactModel make_model(const SimOptions& opt, double dt, int contact_every) {
   m.hull_friction = opt.ice.friction_ice_hull / m.floe_friction;
   m.contact_every = contact_every;
   m.dt_contact = dt * contact_every;
+  m.waves = opt.waves.enabled;
   return m;
 }
 
@@ -206,10 +208,10 @@ IceContacts::~IceContacts() {
   if (b.hull_body) b.bworld->removeRigidBody(b.hull_body.get());
 }
 
-ContactLoad IceContacts::step(long k, const HullState& s) {
+ContactLoad IceContacts::step(long k, const HullState& s, const FloeWaves* waves) {
   State& b = *state_;
   if (k % model_.contact_every == 0) {
-    apply_floe_loads();
+    apply_floe_loads(waves);
     // hull: kinematic at our pose and velocity; one Bullet step
     btTransform T;
     T.setOrigin(bt(s.p_n));
@@ -227,8 +229,8 @@ ContactLoad IceContacts::step(long k, const HullState& s) {
   return out;
 }
 
-// Buoyancy, restoring and drag on the awake floes.
-void IceContacts::apply_floe_loads() {
+// Buoyancy, restoring and drag on the awake floes, in the local water's motion.
+void IceContacts::apply_floe_loads(const FloeWaves* waves) {
   for (Floe& f : state_->floes) {
     btRigidBody* body = f.body.get();
     if (!body->isActive()) continue;
@@ -238,9 +240,12 @@ void IceContacts::apply_floe_loads() {
       for (int c = 0; c < 3; ++c)
         R(r, c) = T.getBasis()[r][c];
     }
-    const FloeLoad fl =
-        floe_load(model_.ice, f.props, model_.water_density, model_.gravity, eig(T.getOrigin()), R,
-                  eig(body->getLinearVelocity()), eig(body->getAngularVelocity()));
+    const Vec3 c_n = eig(T.getOrigin());
+    std::optional<WaterAt> water;
+    if (waves && waves->sea) water = waves->sea->water_at(c_n + waves->offset_n);
+    const FloeLoad fl = floe_load(model_.ice, f.props, model_.water_density, model_.gravity, c_n, R,
+                                  eig(body->getLinearVelocity()), eig(body->getAngularVelocity()),
+                                  water ? &*water : nullptr);
     body->applyCentralForce(bt(fl.force_n));
     body->applyTorque(bt(fl.torque_n));
   }
@@ -333,7 +338,11 @@ void IceContacts::spawn(const FloeSpec& f, const Vec3& v_n, bool awake, double d
   fl.body->setUserIndex(fl.id);
   fl.body->setLinearVelocity(bt(v_n));
   st.bworld->addRigidBody(fl.body.get());
-  if (!awake) fl.body->setActivationState(ISLAND_SLEEPING);
+  if (model_.waves) {
+    fl.body->setActivationState(DISABLE_DEACTIVATION);  // the swell never lets a floe rest
+  } else if (!awake) {
+    fl.body->setActivationState(ISLAND_SLEEPING);
+  }
   st.floes.push_back(std::move(fl));
   ++st.spawned;
 }

@@ -9,6 +9,7 @@
 
 #include "iceload/simulator/hull.hpp"
 #include "iceload/simulator/options.hpp"
+#include "iceload/simulator/seaway.hpp"
 #include "iceload/simulator/state.hpp"
 #include "iceload/simulator/world.hpp"
 
@@ -24,6 +25,14 @@ struct ContactModel {
   double floe_friction = 1.0, hull_friction = 0.1;
   int contact_every = 2;     // substeps per Bullet step
   double dt_contact = 0.02;  // s, one Bullet step
+  bool waves = false;        // a seaway moves the floes: they never fall asleep
+};
+
+// The seaway as the floes meet it in one contact step: Bullet works in the water's frame, whose
+// origin is at offset_n (the seaway is evaluated at a floe's NED position, as on the hull).
+struct FloeWaves {
+  const SeaSnapshot* sea = nullptr;
+  Vec3 offset_n = Vec3::Zero();
 };
 
 // The ice load on the hull in one substep.
@@ -49,9 +58,9 @@ class IceContacts {
   IceContacts(const IceContacts&) = delete;
   IceContacts& operator=(const IceContacts&) = delete;
 
-  // Substep k: on a contact step, the floe loads, the hull placed at s, one Bullet step and the
-  // impulses on the hull; the load held in NED otherwise.
-  ContactLoad step(long k, const HullState& s);
+  // Substep k: on a contact step, the floe loads (in `waves` when given), the hull placed at s,
+  // one Bullet step and the impulses on the hull; the load held in NED otherwise.
+  ContactLoad step(long k, const HullState& s, const FloeWaves* waves = nullptr);
 
   // A floe (absolute NED centre; polygon about its centroid) at its equilibrium draught plus
   // depth_offset (m, down), asleep unless `awake`.
@@ -69,7 +78,7 @@ class IceContacts {
   const ContactModel& model() const { return model_; }
 
  private:
-  void apply_floe_loads();
+  void apply_floe_loads(const FloeWaves* waves);
   void hold_hull_impulses(const HullState& s);
   struct State;  // Bullet's objects, the floes, the held load
   const ContactModel model_;

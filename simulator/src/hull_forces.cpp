@@ -78,41 +78,38 @@ Vec6 HullForces::restoring(const HullState& s) const {
   return tau;
 }
 
-HullForces::WaveKinematics HullForces::wave_kinematics(const HullState& s, const Seaway& sea,
-                                                       double t) const {
+HullForces::WaveKinematics HullForces::wave_kinematics(const HullState& s,
+                                                       const SeaSnapshot& sea) const {
   const Vec3 cb_n = s.p_n + s.R_nb * model_.hydrostatics.centre_of_buoyancy;
-  Vec3 v_n, a_n;
-  sea.orbital(cb_n, t, v_n, a_n);
-  return {s.R_nb.transpose() * v_n, s.R_nb.transpose() * a_n};
+  const WaterAt w = sea.water_at(cb_n);
+  return {s.R_nb.transpose() * w.velocity_n, s.R_nb.transpose() * w.acceleration_n};
 }
 
-Vec6 HullForces::waves(const HullState& s, const Seaway& sea, double t) const {
+Vec6 HullForces::waves(const HullState& s, const SeaSnapshot& sea) const {
   const Environment& env = model_.vessel.env;
   const HullMesh& mesh = model_.mesh;
   thread_local std::vector<double> still, head;
   still.resize(mesh.vertices.size());
   head.resize(mesh.vertices.size());
   // The waves cannot reach a vertex more than the highest crest above the mean surface.
-  double crest = 0.0;
-  for (const WaveComponent& c : sea.components())
-    crest += c.amplitude;
+  const double crest = sea.crest();
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Vec3 p = s.p_n + s.R_nb * mesh.vertices[i];
     still[i] = p.z();
-    head[i] = p.z() > -crest ? p.z() + sea.dynamic_head(p, t) : p.z();
+    head[i] = p.z() > -crest ? p.z() + sea.dynamic_head(p) : p.z();
   }
   Vec6 tau = pressure_load_heads(mesh, head, env.water_density, env.gravity) -
              pressure_load_heads(mesh, still, env.water_density, env.gravity);
-  tau(0) -= mean_added_resistance(s, sea);
+  tau(0) -= mean_added_resistance(s, sea.params());
   return tau;
 }
 
-double HullForces::mean_added_resistance(const HullState& s, const Seaway& sea) const {
+double HullForces::mean_added_resistance(const HullState& s, const SeawayParams& sea) const {
   // Off the bow: the waves' direction (from) against the heading, wrapped to ±π.
-  const double beta = std::remainder(sea.params().direction - s.euler.z(), 2.0 * kPi);
+  const double beta = std::remainder(sea.direction - s.euler.z(), 2.0 * kPi);
   if (std::abs(beta) > 0.25 * kPi || !(model_.bow_length_95 > 0.0)) return 0.0;
   const Environment& env = model_.vessel.env;
-  const double B = model_.vessel.ship.beam, hs = sea.params().hs;
+  const double B = model_.vessel.ship.beam, hs = sea.hs;
   return env.water_density * env.gravity * hs * hs * B * std::sqrt(B / model_.bow_length_95) / 16.0;
 }
 

@@ -37,7 +37,7 @@ class HullForces {
   // waves' dynamic head, integrated on the wetted surface under the wave, minus the hydrostatic
   // load of restoring(), so that the two are not counted twice) plus the mean added resistance
   // in head seas (mean_added_resistance). Body axes about CO.
-  Vec6 waves(const HullState& s, const Seaway& sea, double t) const;
+  Vec6 waves(const HullState& s, const SeaSnapshot& sea) const;
   // The hydrodynamic load on the water-relative velocity (current_b: the current at the hull,
   // body axes), with the added-mass terms of the current (Fossen 2021, §10.3) when it flows.
   // With waves, `wave` is the water's orbital motion at the hull's centre of buoyancy (body axes):
@@ -51,9 +51,9 @@ class HullForces {
   // The mean added resistance in waves, STAwave-1 (ITTC 7.5-04-01-01.1): R = ρ g H_s² B
   // √(B / L_BWL) / 16 for waves within ±45° of the bow, 0 outside the method's range (a lower
   // bound there); N, positive (it acts astern).
-  double mean_added_resistance(const HullState& s, const Seaway& sea) const;
+  double mean_added_resistance(const HullState& s, const SeawayParams& sea) const;
   // The orbital motion at the still-water centre of buoyancy.
-  WaveKinematics wave_kinematics(const HullState& s, const Seaway& sea, double t) const;
+  WaveKinematics wave_kinematics(const HullState& s, const SeaSnapshot& sea) const;
   // The wind load on the air velocity relative to CO (body axes), with the roll and pitch moments
   // of the wind-area centre height.
   Vec6 wind(const Vec3& air_b) const;

@@ -495,42 +495,51 @@ std::vector<FloeSpec> generate_voronoi_tile(const IceFieldParams& p, uint64_t se
 }
 
 FloeLoad floe_load(const IceFieldParams& p, const FloeBody& b, double rho_w, double g,
-                   const Vec3& c_n, const Mat3& R_nf, const Vec3& v_n, const Vec3& omega_n) {
+                   const Vec3& c_n, const Mat3& R_nf, const Vec3& v_n, const Vec3& omega_n,
+                   const WaterAt* water) {
   FloeLoad out;
+  // The local surface: its elevation, its downward normal (η_n, η_e, 1)/|·| (the surface is
+  // z = −η in NED) and the water's motion; calm water is the mean surface at rest.
+  const double eta = water ? water->eta : 0.0;
+  const Vec3 n_surface =
+      water ? Vec3(water->slope_ne.x(), water->slope_ne.y(), 1.0).normalized() : Vec3::UnitZ();
+  const Vec3 v_rel = water ? Vec3(v_n - water->velocity_n) : v_n;
   // The thickness axis, taken pointing down (a slab is symmetric: a flipped floe floats alike).
   Vec3 n = R_nf.col(2);
-  if (n.z() < 0.0) n = -n;
+  if (n.dot(n_surface) < 0.0) n = -n;
   const double nz = std::max(n.z(), 0.2);  // a floe on its edge keeps a floor on cos(tilt)
   const double H = b.thickness / nz;       // vertical extent through the centroid
-  const double s = std::clamp(c_n.z() + 0.5 * H, 0.0, H);  // submerged vertical depth
-  const double V = b.area * nz * s;                        // horizontal section A cos(tilt) × s
+  const double s = std::clamp(c_n.z() + eta + 0.5 * H, 0.0, H);  // submerged vertical depth
+  const double V = b.area * nz * s;  // horizontal section A cos(tilt) × s
   out.submerged_fraction = s / H;
   Vec3 F(0.0, 0.0, b.mass * g - rho_w * g * V);  // gravity and buoyancy (z down)
+  // The waves' horizontal pressure gradient on the displaced water (Froude–Krylov).
+  if (water) F.head<2>() += rho_w * V * water->acceleration_n.head<2>();
   Vec3 tau = Vec3::Zero();
   const bool floating = s > 0.0 && s < H;
   if (floating) {
     // Heave: stiffness ρ g A cos(tilt); linear damping at `damping_ratio` of critical.
     const double k_h = rho_w * g * b.area * nz;
-    F.z() -= 2.0 * p.damping_ratio * std::sqrt(k_h * b.mass) * v_n.z();
+    F.z() -= 2.0 * p.damping_ratio * std::sqrt(k_h * b.mass) * v_rel.z();
     // Roll/pitch restoring ρ g (I_wp − ∇ BG) in body axes, BG = (h − s_n)/2, s_n = s cos(tilt).
     const double BG = 0.5 * (b.thickness - s * nz);
     const double Cx = std::max(0.0, rho_w * g * (b.Iwp_x - V * BG));
     const double Cy = std::max(0.0, rho_w * g * (b.Iwp_y - V * BG));
-    const Vec3 tilt_f = R_nf.transpose() * n.cross(Vec3::UnitZ());
+    const Vec3 tilt_f = R_nf.transpose() * n.cross(n_surface);
     const Vec3 omega_f = R_nf.transpose() * omega_n;
     const double cx = 2.0 * p.damping_ratio * std::sqrt(Cx * b.inertia.x());
     const double cy = 2.0 * p.damping_ratio * std::sqrt(Cy * b.inertia.y());
-    // n × e_z is the rotation that rights the floe (either face down: a slab is symmetric).
+    // n × n_surface is the rotation that rights the floe to the surface (either face down).
     tau += R_nf * Vec3(Cx * tilt_f.x() - cx * omega_f.x(), Cy * tilt_f.y() - cy * omega_f.y(), 0.0);
   }
   // Water drag: edge form drag and skin friction on the horizontal velocity, plate drag
-  // vertically, skin and corner drag in yaw.
+  // vertically, skin and corner drag in yaw; all relative to the water.
   const double half_rho = 0.5 * rho_w;
-  const Vec3 v_h(v_n.x(), v_n.y(), 0.0);
+  const Vec3 v_h(v_rel.x(), v_rel.y(), 0.0);
   const double speed_h = v_h.norm();
   const double wet = out.submerged_fraction;
   F -= half_rho * (p.form_drag * b.diameter * s + p.skin_drag * b.area * wet) * speed_h * v_h;
-  F.z() -= half_rho * p.vertical_drag * b.area * std::abs(v_n.z()) * v_n.z();
+  F.z() -= half_rho * p.vertical_drag * b.area * std::abs(v_rel.z()) * v_rel.z();
   const double R = 0.5 * b.diameter;
   const double c_yaw = half_rho * p.skin_drag * 0.4 * kPi * std::pow(R, 5) * wet +
                        kPi * rho_w * 0.1 * p.form_drag * s * std::pow(R, 4);

@@ -93,36 +93,121 @@ double Seaway::m0() const {
 }
 
 double Seaway::elevation(const Vec2& ne, double t) const {
-  double eta = 0.0;
-  for (const WaveComponent& c : c_)
-    eta += c.amplitude * std::cos(c.omega * t - c.k * c.heading_n.dot(ne) + c.phase);
-  return eta;
+  return SeaSnapshot(*this, t, ne).elevation(ne);
 }
 
 double Seaway::dynamic_head(const Vec3& p_n, double t) const {
-  const double zeta = std::max(p_n.z(), 0.0);
-  const Vec2 ne = p_n.head<2>();
-  double h = 0.0;
-  for (const WaveComponent& c : c_)
-    h += c.amplitude * std::exp(-c.k * zeta) *
-         std::cos(c.omega * t - c.k * c.heading_n.dot(ne) + c.phase);
-  return h;
+  return SeaSnapshot(*this, t, p_n.head<2>()).dynamic_head(p_n);
 }
 
 void Seaway::orbital(const Vec3& p_n, double t, Vec3& velocity_n, Vec3& acceleration_n) const {
-  const double zeta = std::max(p_n.z(), 0.0);
-  const Vec2 ne = p_n.head<2>();
-  velocity_n.setZero();
-  acceleration_n.setZero();
-  for (const WaveComponent& c : c_) {
-    const double theta = c.omega * t - c.k * c.heading_n.dot(ne) + c.phase;
-    const double wa = c.omega * c.amplitude * std::exp(-c.k * zeta);
-    const double cs = std::cos(theta), sn = std::sin(theta);
-    velocity_n.head<2>() += wa * cs * c.heading_n;
-    velocity_n.z() += wa * sn;
-    acceleration_n.head<2>() -= c.omega * wa * sn * c.heading_n;
-    acceleration_n.z() += c.omega * wa * cs;
+  const WaterAt w = water_at(p_n, t);
+  velocity_n = w.velocity_n;
+  acceleration_n = w.acceleration_n;
+}
+
+WaterAt Seaway::water_at(const Vec3& p_n, double t) const {
+  return SeaSnapshot(*this, t, p_n.head<2>()).water_at(p_n);
+}
+
+SeaSnapshot::SeaSnapshot(const Seaway& sea, double t, const Vec2& ref_ne)
+    : params_(&sea.params()), ref_ne_(ref_ne) {
+  const std::vector<WaveComponent>& c = sea.components();
+  const size_t n = c.size();
+  for (auto* v : {&a_, &k_, &kn_, &ke_, &hn_, &he_, &omega_, &phase_})
+    v->resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    a_[i] = c[i].amplitude;
+    k_[i] = c[i].k;
+    kn_[i] = c[i].k * c[i].heading_n.x();
+    ke_[i] = c[i].k * c[i].heading_n.y();
+    hn_[i] = c[i].heading_n.x();
+    he_[i] = c[i].heading_n.y();
+    omega_[i] = c[i].omega;
+    phase_[i] = std::remainder(c[i].omega * t - c[i].k * c[i].heading_n.dot(ref_ne) + c[i].phase,
+                               2.0 * kPi);
+    crest_ += c[i].amplitude;
   }
+}
+
+double SeaSnapshot::elevation(const Vec2& ne) const {
+  const double dn = ne.x() - ref_ne_.x(), de = ne.y() - ref_ne_.y();
+  const size_t n = a_.size();
+  const double *a = a_.data(), *kn = kn_.data(), *ke = ke_.data(), *ph = phase_.data();
+  double eta = 0.0;
+#pragma omp simd reduction(+ : eta)
+  for (size_t i = 0; i < n; ++i) {
+    double sn, cs;
+    sincos_reduced(ph[i] - kn[i] * dn - ke[i] * de, sn, cs);
+    eta += a[i] * cs;
+  }
+  return eta;
+}
+
+double SeaSnapshot::dynamic_head(const Vec3& p_n) const {
+  // Below the mean surface the head decays as e^{−kζ}; above it it is held at its surface value.
+  const double zeta = std::max(p_n.z(), 0.0);
+  const double dn = p_n.x() - ref_ne_.x(), de = p_n.y() - ref_ne_.y();
+  const size_t n = a_.size();
+  const double *a = a_.data(), *k = k_.data(), *kn = kn_.data(), *ke = ke_.data(),
+               *ph = phase_.data();
+  double h = 0.0;
+#pragma omp simd reduction(+ : h)
+  for (size_t i = 0; i < n; ++i) {
+    double sn, cs;
+    sincos_reduced(ph[i] - kn[i] * dn - ke[i] * de, sn, cs);
+    h += a[i] * exp_nonpositive(-k[i] * zeta) * cs;
+  }
+  return h;
+}
+
+WaterAt SeaSnapshot::water_at(const Vec3& p_n) const {
+  // The kinematics' decay e^{−kζ} below the mean surface and its linear extrapolation 1 − kζ
+  // above it (ζ < 0: a floe on a crest; Rodenbusch & Forristall's extrapolation, which keeps the
+  // second-order mean drift of a particle, Stokes's ω k a², where holding the surface value would
+  // not): e^{−k ζ₊} + k ζ₋ with ζ₊ = max(ζ, 0), ζ₋ = max(−ζ, 0).
+  const double zeta = std::max(p_n.z(), 0.0), above = std::max(-p_n.z(), 0.0);
+  const double dn = p_n.x() - ref_ne_.x(), de = p_n.y() - ref_ne_.y();
+  const size_t n = a_.size();
+  const double *a = a_.data(), *k = k_.data(), *kn = kn_.data(), *ke = ke_.data(), *hn = hn_.data(),
+               *he = he_.data(), *om = omega_.data(), *ph = phase_.data();
+  // η = Σ a cos θ, ∇η = Σ a k sin θ · heading (θ falls along the heading); the orbital motion
+  // u = ω a e^{−kζ} cos θ along the heading, w_down = ω a e^{−kζ} sin θ, and ∂/∂t of both.
+  double eta = 0.0, gn = 0.0, ge = 0.0, un = 0.0, ue = 0.0, w = 0.0, an = 0.0, ae = 0.0, az = 0.0;
+#pragma omp simd reduction(+ : eta, gn, ge, un, ue, w, an, ae, az)
+  for (size_t i = 0; i < n; ++i) {
+    double sn, cs;
+    sincos_reduced(ph[i] - kn[i] * dn - ke[i] * de, sn, cs);
+    const double wa = om[i] * a[i] * (exp_nonpositive(-k[i] * zeta) + k[i] * above);
+    eta += a[i] * cs;
+    gn += a[i] * kn[i] * sn;
+    ge += a[i] * ke[i] * sn;
+    un += wa * cs * hn[i];
+    ue += wa * cs * he[i];
+    w += wa * sn;
+    an -= om[i] * wa * sn * hn[i];
+    ae -= om[i] * wa * sn * he[i];
+    az += om[i] * wa * cs;
+  }
+  WaterAt out;
+  out.eta = eta;
+  out.slope_ne = Vec2(gn, ge);
+  out.velocity_n = Vec3(un, ue, w);
+  out.acceleration_n = Vec3(an, ae, az);
+  return out;
+}
+
+Seaway Seaway::attenuated(const Vec2& ne, double edge_north, const IceAttenuation& att) const {
+  Seaway s = *this;
+  const double d = ne.x() - edge_north;
+  if (!(d > 0.0)) return s;
+  for (WaveComponent& c : s.c_) {
+    const double path = d / std::max(c.heading_n.x(), 0.1);
+    c.amplitude *= std::exp(-0.5 * att.alpha(2.0 * kPi / c.omega) * path);
+  }
+  const double m0_open = m0();
+  if (m0_open > 0.0) s.p_.hs *= std::sqrt(s.m0() / m0_open);
+  return s;
 }
 
 }  // namespace iceload::sim

@@ -66,13 +66,38 @@ struct World::Impl {
         hull(integrator.initial_state(opt.run)) {
     stream_field();
   }
-  // The field follows the ship: floes out, then tiles in.
+  // The seaway where the ship is: attenuated by the ice north of a finite ice edge, at CO for
+  // the hull and every floe of the window (the window's ±200 m change the amplitudes by at most
+  // α/2 · 200 m / cos 84°, under 1 % at T ≥ 6 s); its snapshot at t, once per substep.
+  std::optional<Seaway> sea_attenuated;
+  const Seaway* sea_here() {
+    const Seaway* sea = metocean.seaway();
+    if (!sea || !opt.ice.enabled || !(opt.ice.edge_north > -1e11)) return sea;
+    sea_attenuated = sea->attenuated(hull.p_n.head<2>(), opt.ice.edge_north, opt.waves.attenuation);
+    return &*sea_attenuated;
+  }
+  std::optional<SeaSnapshot> snapshot(double t) {
+    const Seaway* sea = sea_here();
+    if (!sea) return std::nullopt;
+    return SeaSnapshot(*sea, t, hull.p_n.head<2>());
+  }
+
+  // The field follows the ship: floes out, then tiles in. In waves a floe enters at the local
+  // surface with the water's orbital velocity, so that it rides the swell from its first step.
   void stream_field() {
     const FieldChanges changes = field.update(in_water_frame(hull), contacts.floe_motions());
     for (size_t i : changes.retire)
       contacts.retire(i);
-    for (const FloeSpec& f : changes.spawn)
-      contacts.spawn(f, Vec3::Zero(), false);
+    const std::optional<SeaSnapshot> sea = snapshot(static_cast<double>(k) / opt.run.physics_rate);
+    for (const FloeSpec& f : changes.spawn) {
+      if (!sea) {
+        contacts.spawn(f, Vec3::Zero(), false);
+        continue;
+      }
+      const Vec3 surface_n(f.centre_ne.x(), f.centre_ne.y(), 0.0);
+      const WaterAt water = sea->water_at(surface_n + metocean.water_offset_n());
+      contacts.spawn(f, water.velocity_n, true, -water.eta);
+    }
   }
 };
 
@@ -93,16 +118,18 @@ void World::step() {
   // air-relative velocities
   w.loads.restoring = w.hull_forces.restoring(w.hull);
   std::optional<HullForces::WaveKinematics> orbital;
-  if (const Seaway* sea = w.metocean.seaway()) {
-    w.loads.wave = w.hull_forces.waves(w.hull, *sea, t);
-    orbital = w.hull_forces.wave_kinematics(w.hull, *sea, t);
+  const std::optional<SeaSnapshot> sea = w.snapshot(t);
+  if (sea) {
+    w.loads.wave = w.hull_forces.waves(w.hull, *sea);
+    orbital = w.hull_forces.wave_kinematics(w.hull, *sea);
   }
   w.loads.hydro = w.hull_forces.hydro(w.hull, current_b, orbital ? &*orbital : nullptr);
   w.loads.prop = w.propulsion.load(w.hull, current_b);
   w.loads.rudder = w.propulsion.state().rudder_xyn;
   w.loads.wind = w.hull_forces.wind(relative_wind_b(w.hull, wind_n, Vec3::Zero()));
   // contacts: floe loads, Bullet substep with the hull at our state (in the water's frame)
-  const ContactLoad ice = w.contacts.step(w.k, hull_in_water);
+  const FloeWaves floe_waves{sea ? &*sea : nullptr, w.metocean.water_offset_n()};
+  const ContactLoad ice = w.contacts.step(w.k, hull_in_water, sea ? &floe_waves : nullptr);
   w.loads.ice = ice.tau_b;
   w.loads.contacts = ice.contacts;
   // integrate: the hull's 6-DoF equations with every load
@@ -165,6 +192,9 @@ const std::vector<Vec3>& World::imu_mounting() const {
 }
 const SimOptions& World::options() const {
   return impl_->opt;
+}
+const Seaway* World::seaway() const {
+  return impl_->metocean.seaway();
 }
 
 FieldStats World::field_stats() const {

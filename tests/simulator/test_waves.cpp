@@ -140,7 +140,7 @@ TEST(Waves, MeanAddedResistanceInHeadSeasOnly) {
     SeawayParams p = o.waves.sea;
     const Seaway sea(p, 1, 9.81);
     const double expected = std::abs(std::remainder(heading_deg, 360.0)) <= 45.0 ? r_aw : 0.0;
-    EXPECT_NEAR(hf.mean_added_resistance(s, sea), expected, 1e-9 * r_aw) << heading_deg;
+    EXPECT_NEAR(hf.mean_added_resistance(s, sea.params()), expected, 1e-9 * r_aw) << heading_deg;
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "iceload/estimator/geometry.hpp"
+#include "iceload/simulator/seaway.hpp"
 
 namespace iceload::sim {
 
@@ -127,7 +128,14 @@ struct FloeLoad {
   Vec3 torque_n = Vec3::Zero();
   double submerged_fraction = 0.0;
 };
+// In waves (`water` the water's motion at the centre of mass, seaway.hpp): the submergence is
+// measured from the local surface, the restoring moment rights the floe to the surface's normal,
+// drag and damping act on the motion relative to the orbital velocity, and the horizontal
+// Froude–Krylov force ρ V ∂u/∂t drives it (the floe small against the wavelength, so the pressure
+// gradient is uniform over it: Faltinsen 1990, §3.1; diffraction and the vertical pressure's
+// decay over the draught, a k h ≤ 4 % correction for h ≤ 1 m, T ≥ 9 s, are neglected).
 FloeLoad floe_load(const IceFieldParams& p, const FloeBody& b, double rho_w, double g,
-                   const Vec3& c_n, const Mat3& R_nf, const Vec3& v_n, const Vec3& omega_n);
+                   const Vec3& c_n, const Mat3& R_nf, const Vec3& v_n, const Vec3& omega_n,
+                   const WaterAt* water = nullptr);
 
 }  // namespace iceload::sim

@@ -77,6 +77,8 @@ class World {
   // The true IMU mounting angles (installation + misalignment), rad.
   const std::vector<Vec3>& imu_mounting() const;
   const SimOptions& options() const;
+  // The seaway ([waves]), or null in calm water.
+  const Seaway* seaway() const;
 
   // For tests: add one floe (absolute NED centre; polygon about its centroid), awake, at its
   // equilibrium draught plus `depth_offset` (m, down).
