@@ -63,6 +63,115 @@ void draw(const Batch& b, bool lit) {
   glDisableClientState(GL_COLOR_ARRAY);
 }
 
+// The flat water z = 0 (relative to `origin`) outside the north/east rectangle [n0, n1] × [e0, e1]
+// (relative too) out to 4 km: four quads, as triangles, appended to `p`.
+void water_plane_around(std::vector<float>& p, const Vec3& origin, double n0, double n1, double e0,
+                        double e1) {
+  const double ext = 4000.0, z = -origin.z();
+  auto quad = [&](double a0, double a1, double b0, double b1) {
+    const double q[6][2] = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b0}, {a1, b1}, {a0, b1}};
+    for (const auto& v : q)
+      p.insert(p.end(), {float(v[0]), float(v[1]), float(z)});
+  };
+  quad(-ext, n0, -ext, ext);  // south
+  quad(n1, ext, -ext, ext);   // north
+  quad(n0, n1, -ext, e0);     // west
+  quad(n0, n1, e1, ext);      // east
+}
+
+// The wave surface of a frame's water grid (z = −η), smooth-shaded triangles coloured by η and
+// lit by the surface's normal (slopes × wave_relief; the flat surface lit 1), translucent. A
+// depth pass first, so that only the nearest layer of the surface is blended (where the view
+// grazes it, a ray may cross it more than once). Then the flat plane around the grid, as in calm
+// water.
+void draw_waves(const rundir::WaterGrid& g, const Vec3& origin, const SceneStyle& style,
+                std::vector<float>& pos, std::vector<float>& col, std::vector<unsigned>& idx) {
+  const int R = g.rows, C = g.cols;
+  pos.clear();
+  col.clear();
+  idx.clear();
+  const Vec3 light = Vec3(0.35, 0.25, -1.0).normalized();  // as GL_LIGHT0 for the solids
+  const double ambient = 0.42, diffuse = 0.62;
+  const double flat = ambient + diffuse * -light.z();  // the level surface's (normal −z)
+  const float alpha = float(style.water_alpha);
+  auto mix = [](const Rgb& a, const Rgb& b, double s) {
+    return Rgb{a.r + s * (b.r - a.r), a.g + s * (b.g - a.g), a.b + s * (b.b - a.b)};
+  };
+  for (int i = 0; i < R; ++i) {
+    for (int j = 0; j < C; ++j) {
+      const double eta = g.at(i, j);
+      const Vec2 ne = g.point(i, j);
+      pos.insert(pos.end(), {float(ne.x() - origin.x()), float(ne.y() - origin.y()),
+                             float(-eta - origin.z())});
+      // slopes by central differences (one-sided at the edges)
+      const int i0 = std::max(i - 1, 0), i1 = std::min(i + 1, R - 1);
+      const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, C - 1);
+      const double dn = (g.at(i1, j) - g.at(i0, j)) / ((i1 - i0) * g.spacing);
+      const double de = (g.at(i, j1) - g.at(i, j0)) / ((j1 - j0) * g.spacing);
+      const Vec3 up = Vec3(-style.wave_relief * dn, -style.wave_relief * de, -1.0).normalized();
+      const double shade = (ambient + diffuse * std::max(0.0, up.dot(light))) / flat;
+      const double s = std::clamp(eta / style.wave_scale, -1.0, 1.0);
+      const Rgb c =
+          s >= 0.0 ? mix(style.water, style.crest, s) : mix(style.water, style.trough, -s);
+      col.insert(col.end(), {float(std::min(1.0, c.r * shade)), float(std::min(1.0, c.g * shade)),
+                             float(std::min(1.0, c.b * shade)), alpha});
+    }
+  }
+  for (int i = 0; i + 1 < R; ++i) {
+    for (int j = 0; j + 1 < C; ++j) {
+      const unsigned a = unsigned(i * C + j), b = a + 1, c = a + unsigned(C), d = c + 1;
+      idx.insert(idx.end(), {a, b, d, a, d, c});
+    }
+  }
+  glDisable(GL_LIGHTING);
+  glDisable(GL_COLOR_MATERIAL);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, pos.data());
+  // depth pass: the surface's nearest layer into the depth buffer
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glDrawElements(GL_TRIANGLES, GLsizei(idx.size()), GL_UNSIGNED_INT, idx.data());
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  // colour pass: that layer blended, smooth-shaded
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glShadeModel(GL_SMOOTH);
+  glEnableClientState(GL_COLOR_ARRAY);
+  glColorPointer(4, GL_FLOAT, 0, col.data());
+  glDrawElements(GL_TRIANGLES, GLsizei(idx.size()), GL_UNSIGNED_INT, idx.data());
+  glDisableClientState(GL_COLOR_ARRAY);
+  glShadeModel(GL_FLAT);
+  // the flat water beyond the grid, and a skirt from the grid's border down (or up) to it: where
+  // the edge is not at z = 0 the view would otherwise see through the step
+  const Vec2 sw = g.point(0, 0), ne = g.point(R - 1, C - 1);
+  pos.clear();
+  water_plane_around(pos, origin, sw.x() - origin.x(), ne.x() - origin.x(), sw.y() - origin.y(),
+                     ne.y() - origin.y());
+  auto skirt = [&](int i0, int j0, int di, int dj, int n) {
+    for (int k = 0; k + 1 < n; ++k) {
+      const int ia = i0 + k * di, ja = j0 + k * dj, ib = ia + di, jb = ja + dj;
+      const Vec2 a = g.point(ia, ja) - origin.head<2>(), b = g.point(ib, jb) - origin.head<2>();
+      const float za = float(-g.at(ia, ja) - origin.z()), zb = float(-g.at(ib, jb) - origin.z());
+      const float z0 = float(-origin.z());
+      const float q[6][3] = {{float(a.x()), float(a.y()), za}, {float(b.x()), float(b.y()), zb},
+                             {float(b.x()), float(b.y()), z0}, {float(a.x()), float(a.y()), za},
+                             {float(b.x()), float(b.y()), z0}, {float(a.x()), float(a.y()), z0}};
+      for (const auto& v : q)
+        pos.insert(pos.end(), {v[0], v[1], v[2]});
+    }
+  };
+  skirt(0, 0, 0, 1, C);      // south
+  skirt(R - 1, 0, 0, 1, C);  // north
+  skirt(0, 0, 1, 0, R);      // west
+  skirt(0, C - 1, 1, 0, R);  // east
+  glColor4f(float(style.water.r), float(style.water.g), float(style.water.b), alpha);
+  glVertexPointer(3, GL_FLOAT, 0, pos.data());
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(pos.size() / 3));
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -257,9 +366,12 @@ Image SceneRenderer::render(const SceneRecording& scene, const SceneFrame& frame
   }
   draw(batch, true);
 
-  // water: translucent plane z = 0, after the opaque layers, without writing depth
+  // water: translucent, after the opaque layers: the plane z = 0 in calm water, without writing
+  // depth; in waves the recorded surface, then the plane beyond it
   batch.clear();
-  {
+  if (!frame.water.empty()) {
+    draw_waves(frame.water, origin, style, positions_, colors_, indices_);
+  } else {
     const double ext = 4000.0;
     const Vec3 z(0.0, 0.0, -origin.z());
     const Vec3 nrm(0.0, 0.0, -1.0);
@@ -267,20 +379,20 @@ Image SceneRenderer::render(const SceneRecording& scene, const SceneFrame& frame
     const Vec3 d = z + Vec3(ext, ext, 0.0), g = z + Vec3(-ext, ext, 0.0);
     batch.triangle(a, b, d, nrm, style.water);
     batch.triangle(a, d, g, nrm, style.water);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_COLOR_MATERIAL);
+    glColor4f(float(style.water.r), float(style.water.g), float(style.water.b),
+              float(style.water_alpha));
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, batch.p.data());
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glDepthMask(GL_FALSE);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_COLOR_MATERIAL);
-  glColor4f(float(style.water.r), float(style.water.g), float(style.water.b),
-            float(style.water_alpha));
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, batch.p.data());
-  glDrawArrays(GL_TRIANGLES, 0, 6);
-  glDisableClientState(GL_VERTEX_ARRAY);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
 
   // arrows: ribbons facing the camera, drawn over everything
   batch.clear();

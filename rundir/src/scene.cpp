@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "iceload/rundir/atomic.hpp"
 #include "iceload/rundir/csv.hpp"
@@ -26,6 +28,21 @@ const std::vector<std::string> kHullPoseColumns{"t", "n", "e", "d", "roll", "pit
 const std::vector<std::string> kFloePoseColumns{"t",  "id", "n",  "e",  "d",
                                                 "qw", "qx", "qy", "qz", "contact"};
 const std::vector<std::string> kContactColumns{"t", "n", "e", "d", "fn", "fe", "fd"};
+// water.csv: a row per grid row (from the south): its west end (n, e), the spacing, then η at
+// each of its points from the west (eta_0 … eta_{cols−1}).
+const std::vector<std::string> kWaterLeadColumns{"t", "n", "e", "spacing"};
+constexpr const char* kWaterFile = "water.csv";
+
+std::string eta_column(int j) {
+  return fmt::format("eta_{}", j);
+}
+
+std::vector<std::string> water_columns(int cols) {
+  std::vector<std::string> c = kWaterLeadColumns;
+  for (int j = 0; j < cols; ++j)
+    c.push_back(eta_column(j));
+  return c;
+}
 
 constexpr CsvOptions kUntimed{.check_time = false, .allow_nan = false};
 
@@ -73,6 +90,9 @@ struct SceneRecorder::Files {
         contacts(d / "contacts.csv", kContactColumns, "iceload scene: ice force on hull, NED") {}
   CsvWriter floes, hull_poses, floe_poses, contacts;
   std::optional<CsvWriter> vertices, triangles;
+  std::optional<CsvWriter> water;  // created by the first water(): none in calm water
+  int water_cols = 0;
+  std::vector<double> water_row;
   std::vector<int> declared;  // sorted floe ids
 };
 
@@ -143,6 +163,45 @@ void SceneRecorder::contact(const Eigen::Vector3d& point_n, const Eigen::Vector3
                                   force_n.y(), force_n.z()});
 }
 
+void SceneRecorder::water(const WaterGrid& g) {
+  if (!in_frame_) throw std::logic_error("scene recording: water() before begin_frame()");
+  if (water_t_ == frame_t_) {
+    throw std::logic_error(
+        fmt::format("scene recording: water() twice in the frame at t = {}", frame_t_));
+  }
+  if (g.rows < 2 || g.cols < 2 || !(g.spacing > 0.0) || !std::isfinite(g.spacing) ||
+      g.eta.size() != size_t(g.rows) * size_t(g.cols)) {
+    throw std::invalid_argument(
+        fmt::format("scene recording: water grid of {} × {} points, spacing {} m, {} values",
+                    g.rows, g.cols, g.spacing, g.eta.size()));
+  }
+  Files& f = *files_;
+  if (!f.water) {
+    f.water.emplace(dir_.tmp_path() / kWaterFile, water_columns(g.cols),
+                    "iceload scene: water surface elevation eta (m, up; NED z = -eta) on a\n"
+                    "north/east grid: a row per grid row from the south, (n, e) its west end");
+    f.water_cols = g.cols;
+  } else if (g.cols != f.water_cols) {
+    throw std::invalid_argument(
+        fmt::format("scene recording: water grid of {} columns after {} (water.csv has one header)",
+                    g.cols, f.water_cols));
+  }
+  f.water_row.resize(kWaterLeadColumns.size() + size_t(g.cols));
+  for (int i = 0; i < g.rows; ++i) {
+    const Eigen::Vector2d p = g.point(i, 0);
+    f.water_row[0] = frame_t_;
+    f.water_row[1] = p.x();
+    f.water_row[2] = p.y();
+    f.water_row[3] = g.spacing;
+    for (int j = 0; j < g.cols; ++j) {
+      // to the millimetre (+ 0.0: no "-0")
+      f.water_row[4 + size_t(j)] = std::round(1000.0 * g.at(i, j)) / 1000.0 + 0.0;
+    }
+    f.water->row(f.water_row);
+  }
+  water_t_ = frame_t_;
+}
+
 void SceneRecorder::commit() {
   if (committed_) return;
   if (!files_->vertices) throw std::logic_error("scene recording: commit() without set_hull()");
@@ -152,6 +211,7 @@ void SceneRecorder::commit() {
   files_->hull_poses.commit();
   files_->floe_poses.commit();
   files_->contacts.commit();
+  if (files_->water) files_->water->commit();
   files_.reset();
   dir_.commit();
   committed_ = true;
@@ -267,6 +327,73 @@ SceneRecording read_scene(const fs::path& scene_dir, std::span<const double> wan
       f->contacts.push_back(
           {{r.value(1), r.value(2), r.value(3)}, {r.value(4), r.value(5), r.value(6)}});
     }
+  }
+  if (fs::exists(scene_dir / kWaterFile)) {
+    // The grid's columns: eta_0, eta_1, … as far as they go in the header.
+    const fs::path file = scene_dir / kWaterFile;
+    const int header_line = CsvReader(file, kWaterLeadColumns, kUntimed).line();
+    const std::vector<std::string> header = csv_header(file);
+    int cols = 0;
+    while (std::find(header.begin(), header.end(), eta_column(cols)) != header.end())
+      ++cols;
+    if (cols < 2) {
+      throw InputError(fmt::format(
+          "{}:{}: missing column '{}' (a water grid row has at least 2 points: eta_0, eta_1, …)",
+          file.string(), header_line, eta_column(cols)));
+    }
+    CsvReader r(file, water_columns(cols), kUntimed);
+    double last_t = -1e300;
+    size_t k = 0;
+    SceneFrame* f = nullptr;  // the frame of the grid being read (null: a frame not kept)
+    WaterGrid g;              // the grid being read
+    double grid_t = 0.0;      // its time
+    int first_line = 0;       // its first row's line
+    auto finish = [&] {
+      if (first_line == 0) return;
+      if (g.rows < 2) {
+        throw InputError(fmt::format("{}:{}: the water grid at t = {} has {} row; at least 2",
+                                     file.string(), first_line, grid_t, g.rows));
+      }
+      if (f) f->water = std::move(g);
+      g = WaterGrid{};
+    };
+    auto fail = [&](size_t column, const std::string& what) {
+      throw InputError(fmt::format("{}:{}: column '{}': {}", file.string(), r.line(),
+                                   r.columns()[column], what));
+    };
+    while (r.next()) {
+      const double t = r.value(0), n = r.value(1), e = r.value(2), spacing = r.value(3);
+      if (first_line == 0 || t != grid_t) {  // a new grid
+        check_order(r, last_t);
+        finish();
+        f = frame_at(r, t, k);
+        grid_t = t;
+        first_line = r.line();
+        if (!(spacing > 0.0)) fail(3, fmt::format("spacing {} m is not positive", spacing));
+        g.origin_ne = {n, e};
+        g.spacing = spacing;
+        g.cols = cols;
+      } else {
+        // a row of the same grid: `spacing` north of the one before, at the same east
+        const double tol = 1e-9 * std::max(1.0, std::abs(n));  // written: exact; by hand: decimals
+        if (spacing != g.spacing) {
+          fail(3, fmt::format("spacing {} m in a grid of spacing {} m", spacing, g.spacing));
+        }
+        const double n_expected = g.point(g.rows, 0).x();
+        if (std::abs(n - n_expected) > tol) {
+          fail(1, fmt::format("{} is not the previous row's n + spacing ({})", n, n_expected));
+        }
+        if (std::abs(e - g.origin_ne.y()) > tol) {
+          fail(2, fmt::format("{} is not the grid's west end ({})", e, g.origin_ne.y()));
+        }
+      }
+      ++g.rows;
+      if (f) {
+        const std::span<const double> v = r.values();
+        g.eta.insert(g.eta.end(), v.begin() + long(kWaterLeadColumns.size()), v.end());
+      }
+    }
+    finish();
   }
   return rec;
 }

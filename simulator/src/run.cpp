@@ -33,6 +33,28 @@ std::string mounting_toml(const SimOptions& o, const std::vector<Vec3>& mounting
   return s;
 }
 
+// The scene's water surface (rundir/scene.hpp, docs/render.md): η on a north/east grid 4 m apart
+// (31 points to the 126 m wavelength of a 9 s swell), ±260 m about CO snapped to the grid's
+// lattice (so the points stay fixed on the sea from frame to frame): 131 × 131 points, enough
+// for the report's plan view (±1.1 L by ±1.96 L, 242 m at worst for Oden) and side view (water up
+// to 248 m beyond CO) at any heading.
+constexpr double kSceneWaterSpacing = 4.0;  // m
+constexpr int kSceneWaterHalf = 65;         // points either side of the centre
+
+rundir::WaterGrid scene_water(const Seaway& sea, const Vec3& co_n, double t) {
+  rundir::WaterGrid g;
+  g.spacing = kSceneWaterSpacing;
+  g.rows = g.cols = 2 * kSceneWaterHalf + 1;
+  const Vec2 centre = (co_n.head<2>() / g.spacing).array().round() * g.spacing;
+  g.origin_ne = centre - double(kSceneWaterHalf) * g.spacing * Vec2::Ones();
+  g.eta.resize(size_t(g.rows) * size_t(g.cols));
+  for (int i = 0; i < g.rows; ++i) {
+    for (int j = 0; j < g.cols; ++j)
+      g.eta[size_t(i) * size_t(g.cols) + size_t(j)] = sea.elevation(g.point(i, j), t);
+  }
+  return g;
+}
+
 }  // namespace
 
 VesselParams told_vessel(const SimOptions& o) {
@@ -178,6 +200,7 @@ RunSummary run_simulation(const SimOptions& o, const std::filesystem::path& dir,
         if (declared.insert(f.id).second) scene->add_floe(f.id, *f.polygon_f, f.thickness);
         scene->floe(f.id, f.c_n, f.q_nf, f.in_contact);
       });
+      if (const Seaway* sea = world.seaway()) scene->water(scene_water(*sea, h.p_n, world.time()));
     }
     const Samples& s = world.samples();
     const double t = world.time();

@@ -194,6 +194,8 @@ const SimOptions& World::options() const {
   return impl_->opt;
 }
 const Seaway* World::seaway() const {
+  // In the ice: the sea as attenuated where the ship was at the last substep.
+  if (impl_->sea_attenuated) return &*impl_->sea_attenuated;
   return impl_->metocean.seaway();
 }
 

@@ -1,7 +1,7 @@
 // The scene recording RUN/scene/ (rundir/scene.hpp), read for the report: the input is its files,
 // in the order hull_vertices, hull_triangles, floes, hull_poses, floe_poses and (optional)
-// contacts, separated by lines "%%". What reads must keep the reader's promises: triangles of
-// existing vertices, floe poses of known floes.
+// contacts and water, separated by lines "%%". What reads must keep the reader's promises:
+// triangles of existing vertices, floe poses of known floes, water grids of rows × cols values.
 #include <array>
 
 #include "fuzz_support.hpp"
@@ -23,6 +23,10 @@ void check(const rundir::SceneRecording& rec) {
     for (const rundir::FloePose& p : f.floes) {
       if (!rec.floe(p.id)) fuzz::finding("a pose of a floe not in floes.csv");
     }
+    const rundir::WaterGrid& g = f.water;
+    if (!g.empty() && (g.rows < 2 || g.cols < 2 || !(g.spacing > 0.0) ||
+                       g.eta.size() != static_cast<size_t>(g.rows) * static_cast<size_t>(g.cols)))
+      fuzz::finding("a water grid not of rows × cols values, spacing apart");
   }
 }
 
@@ -31,8 +35,9 @@ void check(const rundir::SceneRecording& rec) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::vector<std::string_view> parts = fuzz::split_parts(fuzz::as_text(data, size));
   const fuzz::ScratchDir dir;
-  const std::array<const char*, 6> files{"hull_vertices.csv", "hull_triangles.csv", "floes.csv",
-                                         "hull_poses.csv",    "floe_poses.csv",     "contacts.csv"};
+  const std::array<const char*, 7> files{"hull_vertices.csv", "hull_triangles.csv", "floes.csv",
+                                         "hull_poses.csv",    "floe_poses.csv",     "contacts.csv",
+                                         "water.csv"};
   for (size_t i = 0; i < parts.size() && i < files.size(); ++i)
     dir.write(files[i], parts[i]);
   // every frame, then the frames nearest to a few times

@@ -217,6 +217,116 @@ TEST(SceneRenderer, ArrowsAreDrawnOverTheScene) {
   EXPECT_LT(p[0], 60);
 }
 
+// A long-crested regular wave travelling north on a 4 m grid ±260 m about `centre`:
+// η = a cos(2π (n − crest_n) / λ), a crest at n = crest_n.
+WaterGrid regular_wave(const Vec2& centre, double a, double lambda, double crest_n) {
+  WaterGrid g;
+  g.spacing = 4.0;
+  g.rows = g.cols = 131;
+  g.origin_ne = centre - Vec2(260.0, 260.0);
+  for (int i = 0; i < g.rows; ++i) {
+    for (int j = 0; j < g.cols; ++j)
+      g.eta.push_back(a * std::cos(2.0 * kPi * (g.point(i, j).x() - crest_n) / lambda));
+  }
+  return g;
+}
+
+int brightness(const uint8_t* p) {
+  return int(p[0]) + int(p[1]) + int(p[2]);
+}
+
+TEST(SceneRenderer, WavesShadeTheWaterByElevationAndSlope) {
+  const int W = 640, H = 360;
+  SceneRenderer renderer(W, H, 2);
+  const SceneRecording scene = box_scene();
+  const SceneFrame calm = ship_frame(0.0);
+  SceneFrame waves = calm;
+  const double n0 = calm.p_n.x(), e0 = calm.p_n.y(), lambda = 60.0;
+  waves.water = regular_wave(calm.p_n.head<2>(), 1.5, lambda, n0);
+  const Camera cam = plan_camera(calm, 100.0, true);  // n0 ± 100 m, e0 ± 178 m
+  const Image still = renderer.render(scene, calm, cam);
+  const Image img = renderer.render(scene, waves, cam);
+  write_png(img, fs::path(ICELOAD_BINARY_DIR) / "test_render_waves_plan.png");  // to look at
+  auto at = [&](const Image& im, double n, double e) {
+    const Vec2 px = cam.project(Vec3(n, e, 0.0), W, H);
+    EXPECT_TRUE(px.x() >= 0 && px.y() >= 0 && px.x() < W && px.y() < H) << n << " " << e;
+    return im.pixel(std::clamp(int(px.x()), 0, W - 1), std::clamp(int(px.y()), 0, H - 1));
+  };
+  // Clear of the hull (100 × 20 m about CO), 100 m east: crests at n0 + k λ, troughs half-way.
+  const double e = e0 + 100.0;
+  for (const double k : {-1.0, 1.0}) {
+    const double crest_n = n0 + k * lambda, trough_n = n0 + 0.5 * k * lambda;
+    const uint8_t* crest = at(img, crest_n, e);
+    const uint8_t* trough = at(img, trough_n, e);
+    // calm: the same water everywhere
+    const int calm_water = brightness(at(still, crest_n, e));
+    EXPECT_EQ(brightness(at(still, trough_n, e)), calm_water);
+    // waves: crests light, troughs dark (style: crest and trough colours at ±1.5 m)
+    EXPECT_GT(brightness(crest), brightness(trough) + 150) << k;
+    EXPECT_GT(brightness(crest), calm_water + 60) << k;
+    EXPECT_LT(brightness(trough), calm_water - 40) << k;
+    // slopes at the mean surface: lit where the surface faces the light (north-east, above),
+    // dark where it faces away. η falls northwards a quarter wave north of a crest.
+    const uint8_t* facing = at(img, crest_n + 0.25 * lambda, e);
+    const uint8_t* away = at(img, crest_n - 0.25 * lambda, e);
+    EXPECT_GT(brightness(facing), brightness(away) + 10) << k;
+  }
+  // The water region (clear of the hull's outline) differs from calm nearly everywhere but on
+  // the lines where η = 0 and the slope's lighting balances.
+  int water = 0, differ = 0;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (std::abs(x - W / 2) < 25 && std::abs(y - H / 2) < 100) continue;  // the hull ±5 px
+      ++water;
+      const uint8_t *a = img.pixel(x, y), *b = still.pixel(x, y);
+      const int d = std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+      if (d > 12) ++differ;
+    }
+  }
+  EXPECT_GT(differ, 0.75 * water) << differ << " of " << water;
+  // The hull is drawn over the water as in calm water: the same red deck (the edge allowance of
+  // PlanViewPutsTheHullWhereTheGeometrySays: the water beside the edges has changed colour).
+  const Blob hull_calm = measure(still, is_hull_red), hull_waves = measure(img, is_hull_red);
+  EXPECT_NEAR(hull_waves.area, hull_calm.area, 0.5 * 2.0 * (kL + kB) * H / 200.0);
+  EXPECT_NEAR(hull_waves.cx, hull_calm.cx, 0.5);
+  EXPECT_NEAR(hull_waves.cy, hull_calm.cy, 0.5);
+}
+
+TEST(SceneRenderer, SideViewWaterlineFollowsTheWaves) {
+  const int W = 640, H = 360;
+  SceneRenderer renderer(W, H, 2);
+  const SceneRecording scene = box_scene();
+  const SceneFrame calm = ship_frame(0.0);
+  SceneFrame waves = calm;
+  // λ = 2 L: a crest at the bow, a trough at the stern.
+  const double n0 = calm.p_n.x(), e0 = calm.p_n.y(), a = 1.5, lambda = 2.0 * kL;
+  waves.water = regular_wave(calm.p_n.head<2>(), a, lambda, n0 + kL / 2);
+  const Camera cam = side_camera(calm, kL);
+  const Image still = renderer.render(scene, calm, cam);
+  const Image img = renderer.render(scene, waves, cam);
+  write_png(img, fs::path(ICELOAD_BINARY_DIR) / "test_render_waves_side.png");  // to look at
+  // The lowest red pixel of the column through (n, starboard side): the waterline there.
+  auto waterline = [&](const Image& im, double n) {
+    const int x = int(cam.project(Vec3(n, e0 + kB / 2, 0.0), W, H).x());
+    int bottom = -1;
+    for (int y = 0; y < H; ++y) {
+      if (is_hull_red(im.pixel(x, y))) bottom = y;
+    }
+    return bottom + 1;
+  };
+  for (const double dn : {-0.45 * kL, -0.2 * kL, 0.0, 0.2 * kL, 0.45 * kL}) {
+    const double n = n0 + dn;
+    const double eta = a * std::cos(2.0 * kPi * (dn - kL / 2) / lambda);
+    const double y_calm = cam.project(Vec3(n, e0 + kB / 2, 0.0), W, H).y();
+    const double y_wave = cam.project(Vec3(n, e0 + kB / 2, -eta), W, H).y();
+    EXPECT_NEAR(waterline(still, n), y_calm, 1.0) << dn;
+    EXPECT_NEAR(waterline(img, n), y_wave, 1.5) << dn;
+  }
+  // at the bow the crest hides 8 px of freeboard, at the stern the trough bares as much
+  EXPECT_LT(waterline(img, n0 + 0.45 * kL), waterline(still, n0 + 0.45 * kL) - 6);
+  EXPECT_GT(waterline(img, n0 - 0.45 * kL), waterline(still, n0 - 0.45 * kL) + 6);
+}
+
 TEST(SceneRecording, RoundTripsThroughTheRunDirectory) {
   const fs::path run = fs::path(ICELOAD_BINARY_DIR) / "test_render_scene_rt";
   fs::remove_all(run);

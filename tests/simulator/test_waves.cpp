@@ -126,6 +126,94 @@ TEST(Waves, HeaveAndPitchFollowALongSwell) {
 
 // The mean added resistance (STAwave-1, ITTC 7.5-04-01-01.1): ρ g H_s² B √(B/L_BWL) / 16 within
 // ±45° of the bow, nothing outside; L_BWL from the mesh's waterline, a bow's length.
+// Response over excitation (the hull's mechanical admittance in one DoF) in regular waves at
+// rest, over periods about a natural period: the amplitude of the motion over the amplitude of
+// everything the waves add to the loads in that DoF (the Froude–Krylov load, and the radiation
+// terms' change on the relative motion: M_A a_w and the damping of the orbital velocity), over
+// 40 s after 60 s of start-up. dof: 0 heave, 1 roll, 2 pitch.
+double admittance(double period, double direction, int dof) {
+  SimOptions o = test::calm_options(0.0);
+  o.run.initial_heading = 0.0;
+  o.autopilot.heading = {{0.0, 0.0}};
+  o.waves.enabled = true;
+  o.waves.sea.regular = true;
+  o.waves.sea.hs = 0.5;  // small: the linear response
+  o.waves.sea.tp = period;
+  o.waves.sea.direction = direction;
+  World w(o);
+  const HullForces hf(o);
+  const int load = dof == 0 ? 2 : dof + 2;  // Z, K, M
+  double x_lo = 1e9, x_hi = -1e9, f_lo = 1e9, f_hi = -1e9;
+  while (w.time() < 100.0 - 1e-9) {
+    const HullState s = w.hull();
+    const SeaSnapshot sea(*w.seaway(), w.time(), s.p_n.head<2>());
+    const HullForces::WaveKinematics kin = hf.wave_kinematics(s, sea);
+    const Vec6 radiation = hf.hydro(s, Vec3::Zero(), &kin) - hf.hydro(s, Vec3::Zero());
+    w.step();
+    if (w.time() < 60.0) continue;
+    const double x = dof == 0 ? w.hull().p_n.z() : w.hull().euler[dof - 1];
+    const double f = w.loads().wave(load) + radiation(load);
+    x_lo = std::min(x_lo, x);
+    x_hi = std::max(x_hi, x);
+    f_lo = std::min(f_lo, f);
+    f_hi = std::max(f_hi, f);
+  }
+  return (x_hi - x_lo) / (f_hi - f_lo);
+}
+
+// The period of the largest of three equally spaced samples' parabola (the middle one largest).
+double parabola_peak(double t0, double dt, double y0, double y1, double y2) {
+  return t0 + dt + 0.5 * dt * (y0 - y2) / (y0 - 2.0 * y1 + y2);
+}
+
+TEST(Waves, ResponsesPeakAtTheNaturalPeriods) {
+  // The natural periods T = 2π √((M + A)/C) of the hydrostatics test (test_hull.cpp,
+  // NaturalPeriodsMatchAnalytic): heave 6.80 s, roll 9.77 s, pitch 7.81 s for Oden.
+  const VesselParams v = SimOptions{}.vessel;
+  const HullParams hp;
+  const Hydrostatics hs = hydrostatics(make_hull_mesh(v, hp));
+  const MassProperties mp = mass_properties(v, hp);
+  const double rho = v.env.water_density, g = v.env.gravity;
+  const double T_heave =
+      2 * kPi * std::sqrt((mp.mass + mp.added_mass.z()) / (rho * g * hs.waterplane_area));
+  const double T_roll =
+      2 * kPi *
+      std::sqrt((mp.inertia.x() + mp.added_inertia.x()) / (rho * g * hs.volume * hs.gm_transverse));
+  const double T_pitch = 2 * kPi *
+                         std::sqrt((mp.inertia.y() + mp.added_inertia.y()) /
+                                   (rho * g * hs.volume * hs.gm_longitudinal));
+  // Heave and pitch in head seas, roll in beam seas: the admittance at the nearest half second
+  // to the peak and half a second either side; the middle must be the largest. The peak of
+  // 1/|C − ω²(M + A) + iωB| is at ω_n √(1 − 2ζ²), ζ the hull's damping ratio in that DoF (heave
+  // and pitch 0.2: 4 % longer than T_n; roll 0.05). The parabola's peak within 3 % of it (the
+  // parabola through 0.5 s samples of a resonance this wide, and the quadratic heave drag:
+  // measured 1.0 % heave, 0.9 % roll, 0.1 % pitch).
+  // (The motion itself peaks there in heave and roll; in pitch it does not: at T_pitch the
+  // wave, λ = 95 m, is as long as the hull, whose moment it then nearly cancels: the pitch RAO
+  // rises on to 1.19 at 11 s.)
+  const HullParams damping;
+  const auto damped = [](double T_n, double zeta) {
+    return T_n / std::sqrt(1.0 - 2 * zeta * zeta);
+  };
+  const struct {
+    int dof;
+    double direction, T_n, T_peak;
+  } cases[] = {{0, 0.0, T_heave, damped(T_heave, damping.heave_damping_ratio)},
+               {1, 0.5 * kPi, T_roll, damped(T_roll, damping.roll_damping_ratio)},
+               {2, 0.0, T_pitch, damped(T_pitch, damping.pitch_damping_ratio)}};
+  for (const auto& c : cases) {
+    const double mid = 0.5 * std::round(2.0 * c.T_peak), dt = 0.5;
+    const double y0 = admittance(mid - dt, c.direction, c.dof);
+    const double y1 = admittance(mid, c.direction, c.dof);
+    const double y2 = admittance(mid + dt, c.direction, c.dof);
+    EXPECT_GT(y1, y0) << "dof " << c.dof;
+    EXPECT_GT(y1, y2) << "dof " << c.dof;
+    const double peak = parabola_peak(mid - dt, dt, y0, y1, y2);
+    EXPECT_NEAR(peak, c.T_peak, 0.03 * c.T_peak) << "dof " << c.dof << ", T_n " << c.T_n;
+    RecordProperty("peak_dof" + std::to_string(c.dof), std::to_string(peak));
+  }
+}
+
 TEST(Waves, MeanAddedResistanceInHeadSeasOnly) {
   const SimOptions o = head_sea(2.0, 9.0);
   const HullForces hf(o);

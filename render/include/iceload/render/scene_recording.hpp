@@ -16,5 +16,6 @@ using rundir::scene_frame_times;
 using rundir::SceneFrame;
 using rundir::SceneRecorder;
 using rundir::SceneRecording;
+using rundir::WaterGrid;
 
 }  // namespace iceload::render

@@ -1,6 +1,7 @@
 // Draws a recorded scene frame off-screen: the hull, the floes (shaded by thickness or by
-// contact), the water surface (z = 0, translucent so the hull below the waterline shows), and
-// arrows (ice load). NED world: x north, y east, z down.
+// contact), the water surface (translucent so the hull below the waterline shows: the plane
+// z = 0 in calm water; in waves the frame's recorded surface z = −η, shaded by elevation and
+// slope, and the plane beyond it), and arrows (ice load). NED world: x north, y east, z down.
 #pragma once
 
 #include <Eigen/Core>
@@ -54,8 +55,15 @@ struct SceneStyle {
   FloeShading shading = FloeShading::thickness;
   double thickness_min = 0.3, thickness_max = 1.5;  // m, ends of the thickness colour ramp
   Rgb hull{0.78, 0.15, 0.12};                       // Oden red
-  Rgb water{0.05, 0.18, 0.32};
+  Rgb water{0.05, 0.18, 0.32};                      // calm water, and the mean surface in waves
   double water_alpha = 0.8;
+  // Waves (a frame with a water grid): coloured from `water` towards `crest` above the mean
+  // surface and towards `trough` below it, fully at ±wave_scale; lit by the surface's normal
+  // with its slopes exaggerated wave_relief times (a swell's slopes are a few degrees).
+  Rgb crest{0.30, 0.52, 0.66};
+  Rgb trough{0.01, 0.06, 0.14};
+  double wave_scale = 1.5;   // m
+  double wave_relief = 6.0;  // slope exaggeration of the shading (not of the geometry)
   Rgb sky{0.80, 0.86, 0.92};
 };
 
@@ -81,6 +89,7 @@ class SceneRenderer {
   std::unique_ptr<OsMesaContext> context_;
   // Scratch vertex arrays reused between frames.
   std::vector<float> positions_, normals_, colors_;
+  std::vector<unsigned> indices_;  // the wave surface's triangles
 };
 
 }  // namespace iceload::render

@@ -45,12 +45,31 @@ struct ContactForce {
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
 };
 
+// The water surface around the ship at one instant (runs with waves only): the elevation η (m,
+// up; the surface is at NED z = −η) on a grid aligned north/east, `rows` points northwards by
+// `cols` points eastwards, `spacing` apart, from the south-west point `origin_ne` (north, east).
+// Empty in calm water.
+struct WaterGrid {
+  Eigen::Vector2d origin_ne = Eigen::Vector2d::Zero();  // NED m, point (0, 0)
+  double spacing = 0.0;                                 // m, both directions
+  int rows = 0, cols = 0;
+  std::vector<double> eta;  // rows · cols, row by row from the south: eta[i · cols + j]
+
+  bool empty() const { return eta.empty(); }
+  // Point i northwards, j eastwards: (north, east), m.
+  Eigen::Vector2d point(int i, int j) const {
+    return origin_ne + spacing * Eigen::Vector2d(double(i), double(j));
+  }
+  double at(int i, int j) const { return eta[size_t(i) * size_t(cols) + size_t(j)]; }
+};
+
 struct SceneFrame {
   double t = 0.0;
   Eigen::Vector3d p_n = Eigen::Vector3d::Zero();    // CO, NED m
   Eigen::Vector3d euler = Eigen::Vector3d::Zero();  // roll, pitch, yaw (rad)
   std::vector<FloePose> floes;
   std::vector<ContactForce> contacts;
+  WaterGrid water;  // empty unless the recording has water.csv
 };
 
 struct SceneRecording {
@@ -68,7 +87,8 @@ struct SceneRecording {
 //   each step: for a newly spawned floe, rec.add_floe(id, polygon, h);
 //              if (rec.frame_due(t)) { rec.begin_frame(t, p_n, euler);
 //                                      rec.floe(id, c_n, q_nf, contact) for each live floe;
-//                                      rec.contact(point_n, force_n) for each contact (optional) }
+//                                      rec.contact(point_n, force_n) for each contact (optional);
+//                                      rec.water(grid) in waves (optional) }
 //   at the end: rec.commit();
 class SceneRecorder {
  public:
@@ -87,6 +107,11 @@ class SceneRecorder {
   void begin_frame(double t, const Eigen::Vector3d& p_n, const Eigen::Vector3d& euler);
   void floe(int id, const Eigen::Vector3d& c_n, const Eigen::Quaterniond& q_nf, bool contact);
   void contact(const Eigen::Vector3d& point_n, const Eigen::Vector3d& force_n);
+  // The frame's water surface (at most once per frame; runs with waves only): water.csv is
+  // created by the first call, so a recording without waves has none. η is written to the
+  // millimetre. std::invalid_argument for fewer than 2 rows or columns, a spacing ≤ 0, eta of
+  // another size than rows · cols, or other columns than the first grid's.
+  void water(const WaterGrid& grid);
   void commit();
 
  private:
@@ -96,13 +121,14 @@ class SceneRecorder {
   double period_;
   double next_due_ = -1e300;
   double frame_t_ = -1e300;
+  double water_t_ = -1e300;  // the frame time of the last water() call
   bool in_frame_ = false;
   bool committed_ = false;
 };
 
 // Reads RUN/scene/ (the directory itself is `scene_dir`). With `wanted` times, keeps only the
-// frame nearest to each (duplicates merged); empty keeps every frame. InputError names the file,
-// line and column at fault.
+// frame nearest to each (duplicates merged); empty keeps every frame. water.csv, when present,
+// fills the frames' `water`. InputError names the file, line and column at fault.
 SceneRecording read_scene(const std::filesystem::path& scene_dir,
                           std::span<const double> wanted = {});
 

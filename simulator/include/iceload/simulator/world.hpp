@@ -77,7 +77,8 @@ class World {
   // The true IMU mounting angles (installation + misalignment), rad.
   const std::vector<Vec3>& imu_mounting() const;
   const SimOptions& options() const;
-  // The seaway ([waves]), or null in calm water.
+  // The seaway ([waves]) where the ship is (attenuated by the ice north of an ice edge), or null
+  // in calm water.
   const Seaway* seaway() const;
 
   // For tests: add one floe (absolute NED centre; polygon about its centroid), awake, at its
