@@ -172,6 +172,9 @@ void read_waves(TomlTable& t, WaveParams& w) {
   t.read("components", s.components, 8, 2000);
   t.read("regular", s.regular);
   t.read("seed", w.seed, 0, 2147483647);
+  // Meylan et al. (2014)'s α(T) = a T⁻² + b T⁻⁴ in the ice (seaway.hpp); 0 and 0: no decay.
+  t.read("attenuation_a", w.attenuation.a, 0.0, 1.0);
+  t.read("attenuation_b", w.attenuation.b, 0.0, 100.0);
   t.finish();
 }
 

@@ -190,6 +190,29 @@ TEST(ScenarioFile, TheFaultsLibraryScenarioIsOdenMizShortWithItsFaults) {
   EXPECT_LT(f.imu_bias_step[0].when.t, faulty.sim.run.duration);
 }
 
+TEST(ScenarioFile, TheSwellLibraryScenariosAreThePapersCaseInASwell) {
+  const std::filesystem::path dir = std::filesystem::path(ICELOAD_SOURCE_DIR) / "scenarios/library";
+  for (const auto& [base, swell] : {std::pair{"oden_miz.toml", "miz_swell.toml"},
+                                    std::pair{"oden_miz_short.toml", "miz_swell_short.toml"}}) {
+    const Scenario clean = parse_scenario(dir / base);
+    const Scenario s = parse_scenario(dir / swell);
+    EXPECT_EQ(s.sim.run.duration, clean.sim.run.duration) << swell;
+    EXPECT_EQ(s.sim.run.seed, clean.sim.run.seed) << swell;
+    EXPECT_EQ(s.sim.ice.concentration, clean.sim.ice.concentration) << swell;
+    EXPECT_EQ(s.sim.ice.thickness_mean, clean.sim.ice.thickness_mean) << swell;
+    EXPECT_EQ(s.sim.wind.mean_speed, clean.sim.wind.mean_speed) << swell;
+    EXPECT_FALSE(clean.sim.waves.enabled);
+    // the swell: H_s 1.5 m, T_p 10 s, from the open sea to the south (head seas)
+    EXPECT_TRUE(s.sim.waves.enabled) << swell;
+    EXPECT_EQ(s.sim.waves.sea.hs, 1.5);
+    EXPECT_EQ(s.sim.waves.sea.tp, 10.0);
+    EXPECT_NEAR(s.sim.waves.sea.direction, s.sim.run.initial_heading, 1e-12);
+    // the ice edge south of the whole southbound run, so that the ship stays in the ice
+    const double travelled = 6.0 * s.sim.run.duration;
+    EXPECT_LT(s.sim.ice.edge_north, -travelled) << swell;
+  }
+}
+
 TEST(ScenarioFile, EveryLibraryScenarioParses) {
   const std::filesystem::path dir = std::filesystem::path(ICELOAD_SOURCE_DIR) / "scenarios/library";
   int n = 0;

@@ -42,6 +42,20 @@ TEST(Scenario, BadValuesNameFileLineAndKey) {
   EXPECT_NE(grade.find("sensors.grade"), std::string::npos) << grade;
 }
 
+TEST(Scenario, WavesTableReadsTheSeaAndTheDecayIntoTheIce) {
+  const SimOptions o = parse_scenario_string(
+      "[ice]\nedge_north = -3000\n[waves]\nhs = 1.5\ntp = 10\ndirection = 180\n", "w.toml");
+  EXPECT_TRUE(o.waves.enabled);
+  EXPECT_EQ(o.waves.sea.hs, 1.5);
+  EXPECT_EQ(o.waves.sea.tp, 10.0);
+  EXPECT_NEAR(o.waves.sea.direction, kPi, 1e-15);
+  EXPECT_EQ(o.ice.edge_north, -3000.0);
+  EXPECT_EQ(o.waves.attenuation.a, IceAttenuation{}.a);  // Meylan et al. (2014) by default
+  const std::string neg = test::scenario_error("[waves]\nhs = 2\nattenuation_b = -1\n");
+  EXPECT_NE(neg.find("bad.toml:3"), std::string::npos) << neg;
+  EXPECT_NE(neg.find("waves.attenuation_b"), std::string::npos) << neg;
+}
+
 int run_cli(const std::string& args, std::string* output = nullptr) {
   const auto log = std::filesystem::path(::testing::TempDir()) /
                    ("iceload_sim_cli_" + std::to_string(::getpid()) + ".txt");
