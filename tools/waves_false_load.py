@@ -3,7 +3,8 @@
 # no wind, 600 s (scored after 60 s), in JONSWAP seas (H_s, T_p) = (1 m, 7 s), (2 m, 9 s),
 # (3 m, 11 s) from ahead, abeam and the quarter, and in calm water for the floor the told model's
 # own error sets. The truth has no ice: every ice load the pipelines report is false.
-# Usage: /usr/bin/python3 tools/waves_false_load.py BUILD/scenarios/iceload OUT [JOBS]
+# Usage: /usr/bin/python3 tools/waves_false_load.py BUILD/scenarios/iceload OUT [JOBS [--simulate-only]]
+# (the simulations are kept: run again to re-estimate them with another build of the estimator)
 import concurrent.futures, json, os, subprocess, sys
 
 ICELOAD, OUT = sys.argv[1], sys.argv[2]
@@ -46,14 +47,32 @@ skip = 60.0
     return s
 
 
-def run(case):
+def simulate(case):
     name, sea = case
     d = os.path.join(OUT, name)
-    if not os.path.exists(os.path.join(d, "metrics.json")):
+    if not os.path.exists(os.path.join(d, "vessel.toml")):
         f = os.path.join(OUT, name + ".toml")
         open(f, "w").write(scenario(name, sea))
-        subprocess.run([ICELOAD, "run", f, "--compare", "--no-report", "-o", d], check=True,
-                       stdout=subprocess.DEVNULL)
+        subprocess.run([ICELOAD, "simulate", f, "-o", d], check=True, stdout=subprocess.DEVNULL)
+    return d
+
+
+def estimate(d):
+    # Each pipeline's estimate scored against the truth: RUN/compare/<pipeline>/metrics.json.
+    for label, sub in PIPES.items():
+        out = os.path.join(d, "compare", sub)
+        os.makedirs(out, exist_ok=True)
+        subprocess.run([ICELOAD, "estimate", d, "-q", "-o", os.path.join(d, "estimate.csv")]
+                       + label.split()[1:] + ["--pipeline", label.split()[0]], check=True)
+        subprocess.run([ICELOAD, "score", d, "--scenario", os.path.join(OUT, os.path.basename(d)
+                        + ".toml")], check=True, stdout=subprocess.DEVNULL)
+        os.replace(os.path.join(d, "metrics.json"), os.path.join(out, "metrics.json"))
+
+
+def run(case):
+    d = simulate(case)
+    if len(sys.argv) <= 4 or sys.argv[4] != "--simulate-only":
+        estimate(d)
     return case, d
 
 
@@ -64,6 +83,8 @@ for hs, tp in SEAS:
         cases.append((f"hs{hs:g}_tp{tp:g}_{h}", (hs, tp, direction)))
 with concurrent.futures.ThreadPoolExecutor(JOBS) as pool:
     done = dict(pool.map(run, cases))
+if len(sys.argv) > 4 and sys.argv[4] == "--simulate-only":
+    sys.exit(0)
 
 print("| sea | heading | pipeline | mean X (kN) | mean Y (kN) | mean N (MN·m) | "
       "0.2 Hz RMS X (kN) | Y (kN) | N (MN·m) |")
