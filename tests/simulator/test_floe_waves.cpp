@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
+#include "iceload/simulator/run.hpp"
 #include "iceload/simulator/seaway.hpp"
 #include "sim_support.hpp"
 
@@ -163,6 +165,32 @@ TEST(FloeWaves, NewtonsLawHoldsAmongFloesInASwell) {
   EXPECT_EQ(w.field_stats().awake_floes, w.field_stats().active_floes);
   // To 1e-6 of the loads' impulse, as in calm water (the integrator's round-off).
   EXPECT_LT((mp.mass * w.hull().v_n - p0 - impulse).norm(), 1e-6 * scale);
+}
+
+TEST(FloeWaves, SameScenarioSameFilesInTheIceInASwell) {
+  // Determinism with floes in the swell: every file of the run directory byte for byte.
+  SimOptions o = test::small_ice_options();
+  o.run.initial_speed = 6.0;
+  o.autopilot.speed = {{0.0, 6.0}};
+  o.run.duration = 6.0;
+  o.ice.edge_north = -1000.0;
+  o.waves.enabled = true;
+  o.waves.sea.hs = 1.5;
+  o.waves.sea.tp = 10.0;
+  const auto a = test::temp_dir("a"), b = test::temp_dir("b");
+  run_simulation(o, a);
+  run_simulation(o, b);
+  int files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const auto other = b / std::filesystem::relative(e.path(), a);
+    EXPECT_EQ(test::slurp(e.path()), test::slurp(other)) << e.path();
+    ++files;
+  }
+  EXPECT_GT(files, 5);
+  EXPECT_TRUE(std::filesystem::exists(a / "scene/water.csv"));
+  for (const auto& d : {a, b})
+    std::filesystem::remove_all(d);
 }
 
 }  // namespace
