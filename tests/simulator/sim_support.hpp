@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,10 +13,39 @@
 
 #include "iceload/estimator/csv.hpp"
 #include "iceload/estimator/error.hpp"
+#include "iceload/simulator/hull.hpp"
+#include "iceload/simulator/ice_field.hpp"
 #include "iceload/simulator/scenario.hpp"
 #include "iceload/simulator/world.hpp"
 
 namespace iceload::sim::test {
+
+// A square floe of side `side` and thickness h, centred at `centre` (NED north, east).
+inline FloeSpec square_floe(double side, double h, Vec2 centre) {
+  FloeSpec f;
+  const double a = 0.5 * side;
+  f.polygon = {Vec2(-a, -a), Vec2(a, -a), Vec2(a, a), Vec2(-a, a)};
+  f.centre_ne = centre;
+  f.thickness = h;
+  return f;
+}
+
+// The hull's undamped small-oscillation periods T = 2π √((M + A)/C), s.
+struct NaturalPeriods {
+  double heave, roll, pitch;
+};
+inline NaturalPeriods natural_periods(const VesselParams& v, const HullParams& hp) {
+  const Hydrostatics hs = hydrostatics(make_hull_mesh(v, hp));
+  const MassProperties mp = mass_properties(v, hp);
+  const double rho = v.env.water_density, g = v.env.gravity;
+  return {2 * kPi * std::sqrt((mp.mass + mp.added_mass.z()) / (rho * g * hs.waterplane_area)),
+          2 * kPi *
+              std::sqrt((mp.inertia.x() + mp.added_inertia.x()) /
+                        (rho * g * hs.volume * hs.gm_transverse)),
+          2 * kPi *
+              std::sqrt((mp.inertia.y() + mp.added_inertia.y()) /
+                        (rho * g * hs.volume * hs.gm_longitudinal))};
+}
 
 // Open water, calm air: the hull alone, so that analytic values apply.
 inline SimOptions calm_options(double speed = 0.0) {

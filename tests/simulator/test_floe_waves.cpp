@@ -14,15 +14,6 @@
 namespace iceload::sim {
 namespace {
 
-FloeSpec square_floe(double side, double h, Vec2 centre) {
-  FloeSpec f;
-  const double a = 0.5 * side;
-  f.polygon = {Vec2(-a, -a), Vec2(a, -a), Vec2(a, a), Vec2(-a, a)};
-  f.centre_ne = centre;
-  f.thickness = h;
-  return f;
-}
-
 TEST(FloeWaves, WaveSumsTrigAndExpMatchLibm) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -81,7 +72,7 @@ FloeInSwell floe_in_swell(double damping_ratio) {
   // Released riding the wave, as the field spawns floes in waves (at rest, it would keep the
   // water's orbital velocity at release as a drift for minutes).
   const WaterAt w0 = w.seaway()->water_at(Vec3(150.0, 0.0, 0.0), 0.0);
-  w.add_floe(square_floe(8.0, 0.8, Vec2(150.0, 0.0)), w0.velocity_n, -w0.eta);
+  w.add_floe(test::square_floe(8.0, 0.8, Vec2(150.0, 0.0)), w0.velocity_n, -w0.eta);
   const double T = 10.0, t_settle = 3.0 * T, t_end = t_settle + 4.0 * T;
   double z_min = 1e9, z_max = -1e9, water = 0.0;
   FloeInSwell out;

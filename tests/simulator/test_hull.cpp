@@ -102,21 +102,9 @@ double measured_period(World& w, int dof, int steps) {
 }
 
 TEST(Hull, NaturalPeriodsMatchAnalytic) {
-  const VesselParams v = oden_vessel();
-  const HullParams hp;
-  const HullMesh mesh = make_hull_mesh(v, hp);
-  const Hydrostatics hs = hydrostatics(mesh);
-  const MassProperties mp = mass_properties(v, hp);
-  const double rho = v.env.water_density, g = v.env.gravity;
   // Undamped small oscillations: T = 2π √((M + A)/C).
-  const double T_heave =
-      2 * kPi * std::sqrt((mp.mass + mp.added_mass.z()) / (rho * g * hs.waterplane_area));
-  const double T_roll =
-      2 * kPi *
-      std::sqrt((mp.inertia.x() + mp.added_inertia.x()) / (rho * g * hs.volume * hs.gm_transverse));
-  const double T_pitch = 2 * kPi *
-                         std::sqrt((mp.inertia.y() + mp.added_inertia.y()) /
-                                   (rho * g * hs.volume * hs.gm_longitudinal));
+  const test::NaturalPeriods T = test::natural_periods(oden_vessel(), HullParams{});
+  const double T_heave = T.heave, T_roll = T.roll, T_pitch = T.pitch;
   SimOptions o = test::calm_options(0.0);
   o.hull.heave_damping_ratio = o.hull.roll_damping_ratio = o.hull.pitch_damping_ratio = 0.0;
   o.hull.heave_drag_coefficient = o.hull.roll_drag_coefficient = 0.0;

@@ -10,15 +10,6 @@
 namespace iceload::sim {
 namespace {
 
-FloeSpec square_floe(double side, double h, Vec2 centre) {
-  FloeSpec f;
-  const double a = 0.5 * side;
-  f.polygon = {Vec2(-a, -a), Vec2(a, -a), Vec2(a, a), Vec2(-a, a)};
-  f.centre_ne = centre;
-  f.thickness = h;
-  return f;
-}
-
 TEST(IceField, TilesAreSeededConvexAndDoNotOverlap) {
   IceFieldParams p;
   const auto a = generate_tile(p, 7, 3, -2);
@@ -72,7 +63,8 @@ TEST(IceField, FloeFloatsAtItsEquilibriumDraught) {
   o.solver.linear_sleep = o.solver.angular_sleep = 0.0;
   World w(o);
   const double h = 1.2;
-  w.add_floe(square_floe(8.0, h, Vec2(150.0, 0.0)), Vec3::Zero(), 0.3);  // released 30 cm deep
+  w.add_floe(test::square_floe(8.0, h, Vec2(150.0, 0.0)), Vec3::Zero(),
+             0.3);  // released 30 cm deep
   for (int k = 0; k < 3000; ++k)
     w.step();
   ASSERT_EQ(w.floe_positions().size(), 1u);
@@ -86,7 +78,7 @@ TEST(IceField, HeadOnFloeExchangesMomentumWithTheHull) {
   o.ice.form_drag = o.ice.skin_drag = 0.0;  // no horizontal water force: contacts alone
   World w(o);
   const double side = 10.0, h = 1.0;
-  w.add_floe(square_floe(side, h, Vec2(75.0, 0.0)));  // the bow is at x ≈ 55 m
+  w.add_floe(test::square_floe(side, h, Vec2(75.0, 0.0)));  // the bow is at x ≈ 55 m
   const double m_floe = o.ice.density * side * side * h;
   Vec3 hull_impulse = Vec3::Zero();
   int contact_steps = 0;

@@ -169,19 +169,8 @@ double parabola_peak(double t0, double dt, double y0, double y1, double y2) {
 TEST(Waves, ResponsesPeakAtTheNaturalPeriods) {
   // The natural periods T = 2π √((M + A)/C) of the hydrostatics test (test_hull.cpp,
   // NaturalPeriodsMatchAnalytic): heave 6.80 s, roll 9.77 s, pitch 7.81 s for Oden.
-  const VesselParams v = SimOptions{}.vessel;
-  const HullParams hp;
-  const Hydrostatics hs = hydrostatics(make_hull_mesh(v, hp));
-  const MassProperties mp = mass_properties(v, hp);
-  const double rho = v.env.water_density, g = v.env.gravity;
-  const double T_heave =
-      2 * kPi * std::sqrt((mp.mass + mp.added_mass.z()) / (rho * g * hs.waterplane_area));
-  const double T_roll =
-      2 * kPi *
-      std::sqrt((mp.inertia.x() + mp.added_inertia.x()) / (rho * g * hs.volume * hs.gm_transverse));
-  const double T_pitch = 2 * kPi *
-                         std::sqrt((mp.inertia.y() + mp.added_inertia.y()) /
-                                   (rho * g * hs.volume * hs.gm_longitudinal));
+  const test::NaturalPeriods T = test::natural_periods(SimOptions{}.vessel, HullParams{});
+  const double T_heave = T.heave, T_roll = T.roll, T_pitch = T.pitch;
   // Heave and pitch in head seas, roll in beam seas: the admittance at the nearest half second
   // to the peak and half a second either side; the middle must be the largest. The peak of
   // 1/|C − ω²(M + A) + iωB| is at ω_n √(1 − 2ζ²), ζ the hull's damping ratio in that DoF (heave
